@@ -1,0 +1,26 @@
+# pba-bench: one run = env x scheme x algo x seed. `pba-bench` alone trains look-back PBA on the
+# puddle-jump gridworld for seed 0. Sweep with -m, e.g. `pba-bench -m scheme=none,pbrs,ahead,back seed=0-9`.
+defaults:
+  - pba_config_schema
+  - env: puddle_jump
+  - scheme: back
+  - algo: ac_tabular
+  - override hydra/sweeper: pba
+  - override hydra/job_logging: stdout
+  - _self_
+
+seed: 0
+episodes: ${env.default_episodes}  # per-env default: 300 for the gridworld
+name: default                      # the sweep's identity: outputs/sweeps/${name}
+progress: true                     # progress bar for a single run
+
+hydra:
+  run:
+    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${env.name}_${scheme.name}_seed${seed}
+  sweep:
+    dir: outputs/sweeps/${name}
+    subdir: ${hydra.job.override_dirname}
+  job:
+    config:
+      override_dirname:
+        exclude_keys: [name, progress]

@@ -1,0 +1,6 @@
+# PBRS: F = gamma*phi(s') - phi(s).
+defaults:
+  - scheme_schema
+  - _self_
+
+name: pbrs

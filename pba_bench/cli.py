@@ -1,0 +1,140 @@
+"""Console entry point ``pba-bench``: range rewrite, Hydra app, one-line errors.
+
+The Hydra task function is a thin layer over ``pba_bench.runner.run``.
+"""
+
+from __future__ import annotations
+
+import os
+import re
+import sys
+from pathlib import Path
+
+import hydra
+from hydra.core.hydra_config import HydraConfig
+from hydra.errors import HydraException, MissingConfigException
+from hydra.types import RunMode
+from omegaconf import DictConfig
+from omegaconf.errors import OmegaConfBaseException
+
+from pba_bench import config as config_mod
+from pba_bench import runner
+
+_INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
+RANGE_KEYS = ("seed",)  # integer keys whose values may be written as inclusive ranges a-b
+SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set by the sweeper so each job can print [k/N]
+
+
+def config_dir() -> str:
+    """The config root: ``pba_bench/conf`` inside a wheel, the repo's top-level ``conf/`` otherwise."""
+    here = Path(__file__).resolve().parent
+    for candidate in (here / "conf", here.parent / "conf"):
+        if (candidate / "config.yaml").is_file():
+            return str(candidate)
+    raise FileNotFoundError(f"no config.yaml in {here / 'conf'} or {here.parent / 'conf'}")
+
+
+def rewrite_ranges(argv: list[str]) -> list[str]:
+    """Rewrite ``seed=0-9`` (inclusive; items may be mixed: ``seed=0-2,7``) into ``seed=0,1,...,9``.
+
+    Only the keys in ``RANGE_KEYS`` are touched; other values such as ``name=2024-01`` stay as typed.
+    """
+    out = []
+    for arg in argv:
+        key, sep, value = arg.partition("=")
+        if sep and key.lstrip("+") in RANGE_KEYS and any(_INT_RANGE.match(v) for v in value.split(",")):
+            items = []
+            for v in value.split(","):
+                m = _INT_RANGE.match(v)
+                if not m:
+                    items.append(v)
+                    continue
+                lo, hi = int(m.group(1)), int(m.group(2))
+                if lo > hi:
+                    raise config_mod.ConfigError(f"{key}={value} is not allowed: a range a-b needs a <= b")
+                items.extend(str(i) for i in range(lo, hi + 1))
+            arg = f"{key}={','.join(items)}"
+        out.append(arg)
+    return out
+
+
+def _progress_name(cfg: DictConfig) -> str:
+    hc = HydraConfig.get()
+    if hc.mode == RunMode.MULTIRUN:
+        total = os.environ.get(SWEEP_SIZE_ENV)
+        k = hc.job.num + 1
+        return f"[{k}/{total}] {hc.job.override_dirname or hc.job.name}" if total else f"[{k}] {hc.job.override_dirname}"
+    return f"{cfg.env.name} {cfg.scheme.name} {cfg.algo.name} seed={cfg.seed}"
+
+
+def task(cfg: DictConfig) -> dict:
+    """Hydra task: train one run into Hydra's output directory and print a one-line summary."""
+    from tqdm import tqdm
+
+    hc = HydraConfig.get()
+    run_dir = Path(hc.runtime.output_dir)
+    show_bar = cfg.progress and hc.mode == RunMode.RUN
+    try:
+        config_mod.validate(cfg)
+    except config_mod.ConfigError as exc:
+        # SystemExit passes Hydra's job wrapper untouched, so the user sees only this line.
+        _exit_with_error(str(exc))
+    with tqdm(total=int(cfg.episodes), unit="ep", disable=not show_bar, leave=False,
+              file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
+        summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
+    print(f"{_progress_name(cfg)}: {runner.one_line(summary)}", flush=True)
+    if hc.mode == RunMode.RUN:
+        print(f"  run directory: {run_dir}", flush=True)
+    return summary
+
+
+def _exit_with_error(message: str) -> None:
+    print(f"pba-bench: error: {message}", file=sys.stderr)
+    sys.exit(2)
+
+
+def one_line_error(exc: BaseException) -> str:
+    """A user-facing single line for a config or composition error."""
+    if isinstance(exc, MissingConfigException) and exc.options and exc.missing_cfg_file:
+        group, _, choice = exc.missing_cfg_file.rpartition("/")
+        allowed = sorted(o for o in exc.options if not o.endswith("_schema"))
+        return f"{group}={choice} is not a known choice; allowed: {', '.join(allowed)}"
+    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    cause = exc.__cause__
+    if isinstance(cause, OmegaConfBaseException):
+        detail = str(cause).strip().splitlines()[0]
+        key = getattr(cause, "full_key", None)
+        return f"{text}: {detail}" + (f" (key: {key})" if key else "")
+    return text
+
+
+def _register_sweeper() -> None:
+    # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
+    # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
+    from hydra.core.plugins import Plugins
+
+    from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
+
+    Plugins.instance().register(PbaSweeper)
+
+
+def main(argv: list[str] | None = None) -> None:
+    """``pba-bench [overrides...]``: the Hydra app, with clean one-line errors for bad input."""
+    argv = list(sys.argv[1:] if argv is None else argv)
+    config_mod.register_configs()
+    _register_sweeper()
+    # Let Hydra raise instead of printing stripped tracebacks, so that every config mistake,
+    # whether Hydra or we catch it, reaches the user as one line.
+    os.environ["HYDRA_FULL_ERROR"] = "1"
+    try:
+        argv = rewrite_ranges(argv)
+        sys.argv = [sys.argv[0] if sys.argv else "pba-bench", *argv]
+        hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(task)()
+    except config_mod.ConfigError as exc:
+        _exit_with_error(str(exc))
+    except (HydraException, OmegaConfBaseException) as exc:
+        _exit_with_error(one_line_error(exc))
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,108 @@
+"""Config schemas (dataclasses), their ConfigStore registration, and validation.
+
+Each YAML file in ``conf/<group>/`` names its schema in its defaults list, so Hydra type-checks
+it; ``validate`` then checks ranges and cross-group compatibility and raises ``ConfigError``
+with one line naming the key, the value and what is allowed.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass, field
+from typing import Any
+
+from omegaconf import MISSING, DictConfig, OmegaConf
+
+
+class ConfigError(ValueError):
+    """A config value is out of range or incompatible; the message is one line for the user."""
+
+
+@dataclass
+class PuddleJumpConfig:
+    name: str = "puddle_jump"
+    p_jump: float = 0.2
+    alias: bool = True
+    max_episode_steps: int = 500
+    u0: float = 0.0  # phi_PBRS in rows 0-1
+    u1: float = 0.1  # phi_PBRS elsewhere (must exceed u0)
+    advice_high: float = 0.15  # phi_PBA of an action that brings the agent closer to the goal
+    default_episodes: int = 300
+    converge_window: int = 10  # trailing window of the convergence test
+    converge_fraction: float = 0.95  # ... whose mean env_return must stay >= fraction * J*
+
+
+@dataclass
+class SchemeConfig:
+    name: str = "none"
+
+
+@dataclass
+class AcTabularConfig:
+    name: str = "ac_tabular"
+    lr_actor: float = 0.2
+    lr_critic: float = 0.001
+    gamma: float = 1.0
+
+
+@dataclass
+class Config:
+    env: Any = MISSING
+    scheme: SchemeConfig = field(default_factory=SchemeConfig)
+    algo: Any = MISSING
+    seed: int = 0
+    episodes: int = MISSING
+    name: str = "default"
+    progress: bool = True
+
+
+ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig}
+ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig}
+# Which envs each algo can train, and which schemes it implements.
+ALGO_ENVS = {"ac_tabular": ("puddle_jump",)}
+ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back")}
+
+
+def register_configs() -> None:
+    """Store the schemas in Hydra's ConfigStore under ``<group>/<name>_schema``."""
+    from hydra.core.config_store import ConfigStore
+
+    cs = ConfigStore.instance()
+    cs.store(name="pba_config_schema", node=Config)
+    for name, node in ENV_SCHEMAS.items():
+        cs.store(group="env", name=f"{name}_schema", node=node)
+    for name, node in ALGO_SCHEMAS.items():
+        cs.store(group="algo", name=f"{name}_schema", node=node)
+    cs.store(group="scheme", name="scheme_schema", node=SchemeConfig)
+
+
+def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
+    if not ok:
+        raise ConfigError(f"{key}={value} is not allowed: {allowed}")
+
+
+def validate(cfg: DictConfig) -> None:
+    """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config."""
+    algo, env, scheme = cfg.algo.name, cfg.env.name, cfg.scheme.name
+    _require(env in ALGO_ENVS.get(algo, ()), "algo", algo,
+             f"env={env} is trained by algo in {[a for a, e in ALGO_ENVS.items() if env in e]}")
+    _require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
+    _require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
+    _require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
+    for key in ("lr_actor", "lr_critic"):
+        if key in cfg.algo:
+            _require(cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key], "a learning rate > 0")
+    if env == "puddle_jump":
+        e = cfg.env
+        _require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
+        _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
+        _require(e.u1 > e.u0, "env.u1", e.u1, f"a value > env.u0={e.u0}")
+        _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
+        _require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction,
+                 "a fraction in (0, 1]")
+
+
+def to_objects(cfg: DictConfig) -> tuple[Any, str, Any]:
+    """The (env, scheme name, algo) dataclass instances a trainer takes, from a composed config."""
+    env = ENV_SCHEMAS[cfg.env.name](**OmegaConf.to_container(cfg.env, resolve=True))
+    algo = ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
+    return env, cfg.scheme.name, algo

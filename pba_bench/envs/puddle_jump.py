@@ -1,0 +1,174 @@
+"""The puddle-jump gridworld of the paper (Sec. V-A), and its exact model.
+
+State (x, y) on a 10x10 grid, state index ``10*y + x``. Start (0, 0), goal (9, 9), terminal.
+Actions, in this order: up (y+1), down (y-1), left (x-1), right (x+1), jump.
+Row 2 is a puddle: walking into it leaves the agent in place, like walking off the grid.
+A jump in row 1 lands in row 3 (same x) with probability ``p_jump``, a jump in row 3 lands in
+row 1 likewise; otherwise, and for a jump anywhere else, the agent stays.
+Reward -0.05 for every action plus +1000 on the action that reaches the goal.
+With ``alias=True`` the cell (8, 9) is observed as (9, 8): the paper's two indistinguishable
+states.
+
+Everything about the grid is defined here once: the geometry tables that ``step`` uses are the
+same tables the compiled trainer and the exact model use.
+"""
+
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+import gymnasium as gym
+import numpy as np
+
+SIZE = 10
+N_STATES = SIZE * SIZE
+N_ACTIONS = 5
+UP, DOWN, LEFT, RIGHT, JUMP = range(N_ACTIONS)
+ACTION_NAMES = ("up", "down", "left", "right", "jump")
+START = (0, 0)
+GOAL = (9, 9)
+PUDDLE_ROW = 2
+ALIASED_CELL = (8, 9)  # observed as ...
+ALIAS_TARGET = (9, 8)  # ... this cell's index
+STEP_REWARD = -0.05
+GOAL_REWARD = 1000.0
+
+
+def state_index(x: int, y: int) -> int:
+    """Index of cell (x, y): ``10*y + x``."""
+    return SIZE * y + x
+
+
+def cell(index: int) -> tuple[int, int]:
+    """Cell (x, y) of a state index."""
+    return index % SIZE, index // SIZE
+
+
+def _destination(x: int, y: int, action: int) -> tuple[tuple[int, int], bool]:
+    """Cell reached if ``action`` succeeds from (x, y), and whether success is random."""
+    if action == JUMP:
+        if y == PUDDLE_ROW - 1:
+            return (x, PUDDLE_ROW + 1), True
+        if y == PUDDLE_ROW + 1:
+            return (x, PUDDLE_ROW - 1), True
+        return (x, y), False
+    dx, dy = {UP: (0, 1), DOWN: (0, -1), LEFT: (-1, 0), RIGHT: (1, 0)}[action]
+    nx, ny = x + dx, y + dy
+    if not (0 <= nx < SIZE and 0 <= ny < SIZE) or ny == PUDDLE_ROW:
+        return (x, y), False
+    return (nx, ny), False
+
+
+def _tables() -> tuple[np.ndarray, np.ndarray]:
+    target = np.empty((N_STATES, N_ACTIONS), dtype=np.int64)
+    random_jump = np.zeros((N_STATES, N_ACTIONS), dtype=np.bool_)
+    for s in range(N_STATES):
+        for a in range(N_ACTIONS):
+            dest, is_random = _destination(*cell(s), a)
+            target[s, a] = state_index(*dest)
+            random_jump[s, a] = is_random
+    return target, random_jump
+
+
+# target[s, a]: the state reached when action a succeeds in s; random_jump[s, a]: success is a
+# Bernoulli(p_jump) draw (a jump from row 1 or 3). Every other move is deterministic.
+TARGET, RANDOM_JUMP = _tables()
+TARGET.flags.writeable = False
+RANDOM_JUMP.flags.writeable = False
+GOAL_STATE = state_index(*GOAL)
+START_STATE = state_index(*START)
+
+
+def observation_map(alias: bool) -> np.ndarray:
+    """Observation index of every state: the identity, except (8,9) -> index of (9,8) if alias."""
+    obs = np.arange(N_STATES, dtype=np.int64)
+    if alias:
+        obs[state_index(*ALIASED_CELL)] = state_index(*ALIAS_TARGET)
+    obs.flags.writeable = False
+    return obs
+
+
+@dataclass(frozen=True)
+class PuddleJumpModel:
+    """Exact model: ``P[s, a, s']``, expected reward ``R[s, a]``, observation of each state.
+
+    The goal is absorbing in ``P`` with zero reward, and is listed in ``terminal``.
+    """
+
+    P: np.ndarray
+    R: np.ndarray
+    obs_of_state: np.ndarray
+    start: int
+    terminal: tuple[int, ...]
+
+    @property
+    def n_obs(self) -> int:
+        return N_STATES
+
+
+def exact_model(p_jump: float, alias: bool = True) -> PuddleJumpModel:
+    """The puddle-jump MDP as arrays, built from the same tables as ``PuddleJumpEnv.step``."""
+    P = np.zeros((N_STATES, N_ACTIONS, N_STATES))
+    for s in range(N_STATES):
+        for a in range(N_ACTIONS):
+            t = TARGET[s, a]
+            if RANDOM_JUMP[s, a]:
+                P[s, a, t] += p_jump
+                P[s, a, s] += 1.0 - p_jump
+            else:
+                P[s, a, t] = 1.0
+    P[GOAL_STATE] = 0.0
+    P[GOAL_STATE, :, GOAL_STATE] = 1.0
+    R = STEP_REWARD + GOAL_REWARD * P[:, :, GOAL_STATE]
+    R[GOAL_STATE] = 0.0
+    return PuddleJumpModel(P, R, observation_map(alias), START_STATE, (GOAL_STATE,))
+
+
+class PuddleJumpEnv(gym.Env):
+    """Gymnasium env ``pba_bench/PuddleJump-v0``: observation ``Discrete(100)``, actions ``Discrete(5)``.
+
+    ``info["state"]`` holds the true (x, y); ``reset(options={"state": (x, y)})`` starts elsewhere
+    (any cell but the goal and the puddle). Time limits come from gymnasium's ``TimeLimit``.
+    """
+
+    metadata = {"render_modes": []}
+
+    def __init__(self, p_jump: float = 0.2, alias: bool = True):
+        if not 0.0 <= p_jump <= 1.0:
+            raise ValueError(f"p_jump={p_jump} must lie in [0, 1]")
+        self.p_jump = float(p_jump)
+        self.alias = bool(alias)
+        self.observation_space = gym.spaces.Discrete(N_STATES)
+        self.action_space = gym.spaces.Discrete(N_ACTIONS)
+        self._obs_of_state = observation_map(self.alias)
+        self._state = START_STATE
+
+    def model(self) -> PuddleJumpModel:
+        """This env's exact model (see ``exact_model``)."""
+        return exact_model(self.p_jump, self.alias)
+
+    def _observe(self) -> tuple[np.int64, dict]:
+        return np.int64(self._obs_of_state[self._state]), {"state": cell(self._state)}
+
+    def reset(self, *, seed: int | None = None, options: dict | None = None):
+        super().reset(seed=seed)
+        start = START
+        if options and "state" in options:
+            start = tuple(int(v) for v in options["state"])
+            x, y = start
+            if not (0 <= x < SIZE and 0 <= y < SIZE) or y == PUDDLE_ROW or start == GOAL:
+                raise ValueError(f"start state {start} must be a grid cell off the puddle row and not the goal")
+        self._state = state_index(*start)
+        return self._observe()
+
+    def step(self, action):
+        a = int(action)
+        s = self._state
+        next_state = int(TARGET[s, a])
+        if RANDOM_JUMP[s, a] and not self.np_random.random() < self.p_jump:
+            next_state = s
+        self._state = next_state
+        terminated = next_state == GOAL_STATE
+        reward = STEP_REWARD + (GOAL_REWARD if terminated else 0.0)
+        obs, info = self._observe()
+        return obs, reward, terminated, False, info

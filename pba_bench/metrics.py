@@ -1,0 +1,36 @@
+"""Per-run summary statistics and the convergence test, from a run's curve alone."""
+
+from __future__ import annotations
+
+import numpy as np
+
+
+def episodes_to_converge_by_return(env_return: np.ndarray, window: int, threshold: float) -> int | None:
+    """Smallest n >= window such that every trailing-``window`` mean from episode n on is >= threshold.
+
+    n counts episodes (1-based: the mean over episodes n-window+1..n). None if it never holds.
+    """
+    if len(env_return) < window:
+        return None
+    trailing = np.convolve(env_return, np.ones(window) / window, mode="valid")  # index i: episodes i..i+w-1
+    ok = trailing >= threshold
+    if not ok[-1]:
+        return None
+    bad = np.flatnonzero(~ok)
+    first_good = 0 if bad.size == 0 else bad[-1] + 1
+    return int(first_good + window)
+
+
+def summarize(curve: dict[str, np.ndarray], episodes_to_converge: int | None) -> dict:
+    """The deterministic part of ``summary.json``: sizes, early mean return, late success, convergence."""
+    env_return = curve["env_return"]
+    reached = curve["reached_goal"]
+    return {
+        "episodes": int(len(env_return)),
+        "env_steps": int(curve["length"].sum()),
+        "mean_return_first_100": float(env_return[:100].mean()),
+        "success_rate_last_50": float(reached[-50:].mean()),
+        "mean_return_last_10": float(env_return[-10:].mean()),
+        "converged": episodes_to_converge is not None,
+        "episodes_to_converge": episodes_to_converge,
+    }

@@ -1,0 +1,1 @@
+"""Trainers: plain functions ``train(env, scheme, algo, seed, episodes) -> RunResult``."""

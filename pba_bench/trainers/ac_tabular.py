@@ -1,0 +1,213 @@
+"""Tabular advantage actor-critic with PBRS / PBA (the paper's Algorithm AC-PBA) on puddle-jump.
+
+Softmax actor theta[obs, a] and table critic V[obs], both 0 at start. Per step:
+
+1. execute a_t, observe r_t, s_{t+1};
+2. ``ahead`` only: draw a_{t+1} ~ pi(.|o_{t+1}) now (it enters delta_t; at a time-limit
+   truncation it is drawn but never executed; at termination nothing is drawn);
+3. delta_t and the actor target from ``shaping.shaped_td``;
+4. theta[o_t, :] += lr_actor * target * grad log pi(a_t|o_t)   (pi evaluated at update time),
+   V[o_t] += lr_critic * delta_t   (the box's minus sign for the critic is a typo: with it the
+   critic would ascend its own TD error);
+5. other schemes: draw a_{t+1} after the update, as in the paper's box.
+
+Potentials use the true state; the actor and critic see only the observation.
+
+Two implementations consume the same numpy Generator in the same order and use the same
+``math.exp``: ``train`` (compiled with numba, the one the CLI runs) and ``train_reference`` (a
+plain Python loop over the gymnasium env, the oracle). A test proves their curves identical.
+"""
+
+from __future__ import annotations
+
+import math
+from collections.abc import Callable
+
+import gymnasium as gym
+import numba
+import numpy as np
+
+from pba_bench import shaping
+from pba_bench.config import AcTabularConfig, PuddleJumpConfig
+from pba_bench.envs import puddle_jump as pj
+from pba_bench.trainers.result import RunResult
+
+CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
+
+
+@numba.njit(cache=True)
+def softmax_row(theta, o, probs):
+    """probs[:] = softmax(theta[o]) with the max subtracted; ``math.exp`` so both loops agree bitwise."""
+    n = theta.shape[1]
+    m = theta[o, 0]
+    for b in range(1, n):
+        if theta[o, b] > m:
+            m = theta[o, b]
+    z = 0.0
+    for b in range(n):
+        probs[b] = math.exp(theta[o, b] - m)
+        z += probs[b]
+    for b in range(n):
+        probs[b] /= z
+
+
+# The helpers below do not call each other, so that their ``.py_func`` versions make the
+# reference loop plain Python throughout.
+
+
+@numba.njit(cache=True)
+def sample_action(probs, u):
+    """Inverse-CDF draw from the distribution ``probs`` with the uniform ``u``."""
+    c = 0.0
+    n = probs.shape[0]
+    for b in range(n - 1):
+        c += probs[b]
+        if u < c:
+            return b
+    return n - 1
+
+
+@numba.njit(cache=True)
+def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, probs):
+    """theta[o] += lr_actor*target*(onehot(a) - probs);  V[o] += lr_critic*delta.
+
+    ``probs`` must hold pi(.|o) under the current theta (softmax_row just before).
+    """
+    step = lr_actor * target
+    for b in range(theta.shape[1]):
+        grad = (1.0 if b == a else 0.0) - probs[b]
+        theta[o, b] += step * grad
+    V[o] += lr_critic * delta
+
+
+@numba.njit(cache=True)
+def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached,
+                  obs_of, target_of, random_jump, p_jump, max_steps, phi_s, phi_sa,
+                  scheme, gamma, lr_actor, lr_critic):
+    probs = np.empty(theta.shape[1])
+    goal = pj.GOAL_STATE
+    for ep in range(first, first + count):
+        s = pj.START_STATE
+        o = obs_of[s]
+        softmax_row(theta, o, probs)
+        a = sample_action(probs, rng.random())
+        phi_prev = 0.0
+        ret = 0.0
+        shaped_ret = 0.0
+        t = 0
+        while True:
+            s2 = target_of[s, a]
+            if random_jump[s, a] and not rng.random() < p_jump:
+                s2 = s
+            terminated = s2 == goal
+            r = pj.STEP_REWARD + (pj.GOAL_REWARD if terminated else 0.0)
+            t += 1
+            truncated = (not terminated) and t >= max_steps
+            o2 = obs_of[s2]
+            a2 = 0
+            if scheme == shaping.AHEAD and not terminated:
+                softmax_row(theta, o2, probs)
+                a2 = sample_action(probs, rng.random())
+            shaped, delta, tgt = shaping.shaped_td(
+                scheme, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
+                phi_prev, V[o], V[o2])
+            softmax_row(theta, o, probs)
+            actor_critic_update(theta, V, o, a, tgt, delta, lr_actor, lr_critic, probs)
+            ret += r
+            shaped_ret += shaped
+            if terminated or truncated:
+                break
+            if scheme != shaping.AHEAD:
+                softmax_row(theta, o2, probs)
+                a2 = sample_action(probs, rng.random())
+            phi_prev = phi_sa[s, a]
+            s, o, a = s2, o2, a2
+        env_return[ep] = ret
+        shaped_return[ep] = shaped_ret
+        length[ep] = t
+        reached[ep] = terminated
+
+
+def _empty_curve(episodes: int) -> dict[str, np.ndarray]:
+    return {
+        "env_return": np.zeros(episodes),
+        "shaped_return": np.zeros(episodes),
+        "length": np.zeros(episodes, dtype=np.int64),
+        "reached_goal": np.zeros(episodes, dtype=np.bool_),
+    }
+
+
+def train(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int, episodes: int,
+          on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """Train tabular AC-PBA (compiled) for ``episodes`` episodes; ``on_progress(n)`` after each chunk."""
+    rng = np.random.default_rng(seed)
+    theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
+    V = np.zeros(pj.N_STATES)
+    phi_s, phi_sa = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    curve = _empty_curve(episodes)
+    chunk = max(1, -(-episodes // CHUNKS))
+    for first in range(0, episodes, chunk):
+        count = min(chunk, episodes - first)
+        _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
+                      curve["length"], curve["reached_goal"], pj.observation_map(env.alias),
+                      pj.TARGET, pj.RANDOM_JUMP, env.p_jump, env.max_episode_steps, phi_s, phi_sa,
+                      shaping.scheme_id(scheme), algo.gamma, algo.lr_actor, algo.lr_critic)
+        if on_progress is not None:
+            on_progress(first + count)
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
+
+
+def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int,
+                    episodes: int) -> RunResult:
+    """The same algorithm as a plain Python loop over ``gymnasium.make("pba_bench/PuddleJump-v0")``.
+
+    The correctness oracle for ``train``: same Generator (shared with the env), same draws in the
+    same order, same arithmetic.
+    """
+    rng = np.random.default_rng(seed)
+    gym_env = gym.make("pba_bench/PuddleJump-v0", p_jump=env.p_jump, alias=env.alias,
+                       max_episode_steps=env.max_episode_steps)
+    gym_env.unwrapped.np_random = rng
+    theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
+    V = np.zeros(pj.N_STATES)
+    probs = np.empty(pj.N_ACTIONS)
+    phi_s, phi_sa = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    code = shaping.scheme_id(scheme)
+    gamma = algo.gamma
+    policy = softmax_row.py_func
+    sample = sample_action.py_func
+    update = actor_critic_update.py_func
+    rule = shaping.shaped_td.py_func
+    curve = _empty_curve(episodes)
+    for ep in range(episodes):
+        o, info = gym_env.reset()
+        s = pj.state_index(*info["state"])
+        policy(theta, o, probs)
+        a = sample(probs, rng.random())
+        phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
+        while True:
+            o2, r, terminated, truncated, info = gym_env.step(a)
+            s2 = pj.state_index(*info["state"])
+            t += 1
+            a2 = 0
+            if code == shaping.AHEAD and not terminated:
+                policy(theta, o2, probs)
+                a2 = sample(probs, rng.random())
+            shaped, delta, tgt = rule(code, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a],
+                                      phi_sa[s2, a2], phi_prev, V[o], V[o2])
+            policy(theta, o, probs)
+            update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs)
+            ret += r
+            shaped_ret += shaped
+            if terminated or truncated:
+                break
+            if code != shaping.AHEAD:
+                policy(theta, o2, probs)
+                a2 = sample(probs, rng.random())
+            phi_prev = phi_sa[s, a]
+            s, o, a = s2, o2, a2
+        curve["env_return"][ep] = ret
+        curve["shaped_return"][ep] = shaped_ret
+        curve["length"][ep] = t
+        curve["reached_goal"][ep] = terminated
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
