@@ -1,0 +1,131 @@
+"""The ``pba-bench`` CLI end to end in subprocesses, plus the range rewrite and bad input."""
+
+import json
+import re
+import subprocess
+import sys
+from pathlib import Path
+
+import pandas as pd
+import pytest
+from omegaconf import OmegaConf
+
+from pba_bench.cli import rewrite_ranges
+from pba_bench.config import ConfigError
+
+TINY = ["episodes=3", "env.max_episode_steps=60"]
+
+
+def cli(tmp_path, *args, check=True):
+    proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", *args], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_range_rewrite():
+    assert rewrite_ranges(["-m", "seed=0-3"]) == ["-m", "seed=0,1,2,3"]
+    assert rewrite_ranges(["seed=0-2,7,9-10"]) == ["seed=0,1,2,7,9,10"]
+    assert rewrite_ranges(["seed=range(0,10)", "seed=0,1"]) == ["seed=range(0,10)", "seed=0,1"]
+    assert rewrite_ranges(["name=2024-01", "env.p_jump=0.1"]) == ["name=2024-01", "env.p_jump=0.1"]
+    with pytest.raises(ConfigError, match="seed=5-2"):
+        rewrite_ranges(["seed=5-2"])
+
+
+def test_single_run_writes_complete_run_dir(tmp_path):
+    proc = cli(tmp_path, *TINY, "hydra.run.dir=run")
+    run = tmp_path / "run"
+    assert {"config.yaml", "curve.csv", "summary.json", ".hydra"} <= {p.name for p in run.iterdir()}
+    assert (run / ".hydra" / "overrides.yaml").is_file()
+    curve = pd.read_csv(run / "curve.csv")
+    assert list(curve.columns) == ["episode", "env_return", "shaped_return", "length", "reached_goal"]
+    assert list(curve.episode) == [1, 2, 3]
+    summary = json.loads((run / "summary.json").read_text())
+    for key in ("episodes", "mean_return_first_100", "success_rate_last_50", "converged",
+                "episodes_to_converge", "env_steps", "timing"):
+        assert key in summary
+    assert summary["episodes"] == 3 and summary["env_steps"] == curve.length.sum()
+    assert set(summary["timing"]) == {"wall_s", "steps_per_s"}
+    resolved = OmegaConf.load(run / "config.yaml")
+    assert resolved.scheme.name == "back" and resolved.episodes == 3  # default job: look-back PBA
+    assert "puddle_jump back ac_tabular seed=0" in proc.stdout
+    assert not list(run.glob(".*.tmp"))
+
+
+def test_same_config_and_seed_give_identical_curve_bytes(tmp_path):
+    cli(tmp_path, "episodes=20", "seed=3", "hydra.run.dir=a")
+    cli(tmp_path, "episodes=20", "seed=3", "hydra.run.dir=b")
+    assert (tmp_path / "a/curve.csv").read_bytes() == (tmp_path / "b/curve.csv").read_bytes()
+
+
+def test_multirun_of_four(tmp_path):
+    proc = cli(tmp_path, "-m", "scheme=none,pbrs", "seed=0-1", *TINY, "name=four")
+    sweep = tmp_path / "outputs/sweeps/four"
+    runs = sorted(p.parent.name for p in sweep.glob("*/summary.json"))
+    assert runs == [f"env.max_episode_steps=60,episodes=3,scheme={s},seed={i}" for s in ("none", "pbrs")
+                    for i in (0, 1)]
+    counters = re.findall(r"^(\[\d+/\d+\]) ", proc.stdout, flags=re.M)
+    assert counters == ["[1/4]", "[2/4]", "[3/4]", "[4/4]"]
+
+
+@pytest.mark.parametrize("args, key", [
+    (["scheme=foo"], "scheme=foo"),
+    (["env=nope"], "env=nope"),
+    (["algo=nope"], "algo=nope"),
+    (["env.p_jump=1.5"], "env.p_jump=1.5"),
+    (["env.p_jump=-0.1"], "env.p_jump=-0.1"),
+    (["algo.lr_actor=0"], "algo.lr_actor=0"),
+    (["algo.lr_critic=-1"], "algo.lr_critic=-1"),
+    (["episodes=0"], "episodes=0"),
+    (["env.max_episode_steps=0"], "env.max_episode_steps=0"),
+    (["env.u1=0"], "env.u1=0"),
+    (["seed=1.5"], "seed=1.5"),
+    (["seed=abc"], "seed=abc"),
+    (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
+])
+def test_bad_input_is_one_line_before_training(tmp_path, args, key):
+    flags = [a for a in args if a.startswith("-")]
+    proc = cli(tmp_path, *flags, *TINY, *[a for a in args if a not in flags], check=False)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and key in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not list(tmp_path.rglob("curve.csv"))  # nothing trained, not even the valid p_jump=0.1
+
+
+def test_unknown_choice_lists_valid_ones(tmp_path):
+    proc = cli(tmp_path, "scheme=foo", check=False)
+    assert "allowed: ahead, back, none, pbrs" in proc.stderr
+
+
+def test_algo_that_cannot_train_env_is_rejected():
+    from pba_bench import config
+
+    cfg = OmegaConf.create({"algo": {"name": "ac_tabular", "gamma": 1.0}, "env": {"name": "mountain_car"},
+                            "scheme": {"name": "none"}, "episodes": 1})
+    with pytest.raises(ConfigError, match="algo=ac_tabular"):
+        config.validate(cfg)
+
+
+def test_configs_ship_in_the_wheel_and_the_app_runs_from_it(tmp_path):
+    import zipfile
+
+    root = Path(__file__).resolve().parents[1]
+    subprocess.run([sys.executable, "-m", "build", "--wheel", "--no-isolation", "-o", str(tmp_path / "dist"),
+                    str(root)], check=True, capture_output=True, timeout=300)
+    wheel = next((tmp_path / "dist").glob("*.whl"))
+    names = set(zipfile.ZipFile(wheel).namelist())
+    for cfg in ["config.yaml", "env/puddle_jump.yaml", "algo/ac_tabular.yaml", "scheme/none.yaml",
+                "scheme/pbrs.yaml", "scheme/ahead.yaml", "scheme/back.yaml"]:
+        assert f"pba_bench/conf/{cfg}" in names
+    assert "hydra_plugins/pba_bench_sweeper/pba_sweeper.py" in names
+    # Unpack without dependencies (torch stays as installed) and run the app from there alone.
+    site = tmp_path / "site"
+    zipfile.ZipFile(wheel).extractall(site)
+    code = ("import sys; from pba_bench import cli; assert cli.config_dir().startswith(sys.argv[1]), "
+            "cli.config_dir(); cli.main(['episodes=2', 'env.max_episode_steps=20', 'hydra.run.dir=w'])")
+    proc = subprocess.run([sys.executable, "-c", code, str(site)], cwd=tmp_path, capture_output=True,
+                          text=True, env={"PYTHONPATH": str(site), "PATH": ""}, timeout=300)
+    assert proc.returncode == 0, proc.stderr
+    assert (tmp_path / "w/summary.json").is_file()
