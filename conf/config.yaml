@@ -5,18 +5,20 @@ defaults:
   - env: puddle_jump
   - scheme: back
   - algo: ac_tabular
+  - _self_
+  - experiment: null   # experiment=soft_q_equivalence | exact: a whole experiment, see conf/experiment/
   - override hydra/sweeper: pba
   - override hydra/job_logging: stdout
-  - _self_
 
 seed: 0
 episodes: ${env.default_episodes}  # per-env default: 300 for the gridworld
 name: default                      # the sweep's identity: outputs/sweeps/${name}
 progress: true                     # progress bar for a single run
+task: train                        # what a job does; experiments set it
 
 hydra:
   run:
-    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${env.name}_${scheme.name}_seed${seed}
+    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${task}_${env.name}_${scheme.name}_seed${seed}
   sweep:
     dir: outputs/sweeps/${name}
     subdir: ${hydra.job.override_dirname}

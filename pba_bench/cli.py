@@ -19,6 +19,7 @@ from omegaconf.errors import OmegaConfBaseException
 
 from pba_bench import config as config_mod
 from pba_bench import runner
+from pba_bench.exact import SingularPolicyError
 
 _INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
 RANGE_KEYS = ("seed",)  # integer keys whose values may be written as inclusive ranges a-b
@@ -64,6 +65,8 @@ def _progress_name(cfg: DictConfig) -> str:
         total = os.environ.get(SWEEP_SIZE_ENV)
         k = hc.job.num + 1
         return f"[{k}/{total}] {hc.job.override_dirname or hc.job.name}" if total else f"[{k}] {hc.job.override_dirname}"
+    if cfg.task != "train":
+        return f"experiment {cfg.task} ({cfg.env.name})"
     return f"{cfg.env.name} {cfg.scheme.name} {cfg.algo.name} seed={cfg.seed}"
 
 
@@ -73,15 +76,16 @@ def task(cfg: DictConfig) -> dict:
 
     hc = HydraConfig.get()
     run_dir = Path(hc.runtime.output_dir)
-    show_bar = cfg.progress and hc.mode == RunMode.RUN
+    show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
     try:
         config_mod.validate(cfg)
-    except config_mod.ConfigError as exc:
+        # disable=None: tqdm shows the bar only on a terminal.
+        with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
+                  file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
+            summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
+    except (config_mod.ConfigError, SingularPolicyError) as exc:
         # SystemExit passes Hydra's job wrapper untouched, so the user sees only this line.
         _exit_with_error(str(exc))
-    with tqdm(total=int(cfg.episodes), unit="ep", disable=not show_bar, leave=False,
-              file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
-        summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
     print(f"{_progress_name(cfg)}: {runner.one_line(summary)}", flush=True)
     if hc.mode == RunMode.RUN:
         print(f"  run directory: {run_dir}", flush=True)

@@ -34,6 +34,9 @@ class PuddleJumpConfig:
 @dataclass
 class SchemeConfig:
     name: str = "none"
+    # Potential of terminal states. 0 is the convention the invariance results need; only the
+    # soft-Q Prop. 2 experiment accepts another value, to show what breaks without it.
+    terminal_potential: float = 0.0
 
 
 @dataclass
@@ -45,6 +48,18 @@ class AcTabularConfig:
 
 
 @dataclass
+class SoftQConfig:
+    name: str = "soft_q"
+    alpha: float = 1.0  # temperature
+    gamma: float = 0.99  # < 1: with gamma = 1 the entropy bonus makes soft values unbounded
+    lr: float = 0.1  # lambda in eq. 11
+    q_init: str = "zero"  # zero | potential (Q0 + phi(s), Prop. 2)
+
+
+TASKS = ("train", "soft_q_equivalence", "exact")
+
+
+@dataclass
 class Config:
     env: Any = MISSING
     scheme: SchemeConfig = field(default_factory=SchemeConfig)
@@ -53,13 +68,14 @@ class Config:
     episodes: int = MISSING
     name: str = "default"
     progress: bool = True
+    task: str = "train"  # train | soft_q_equivalence | exact (set by conf/experiment/*)
 
 
 ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig}
-ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig}
-# Which envs each algo can train, and which schemes it implements.
-ALGO_ENVS = {"ac_tabular": ("puddle_jump",)}
-ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back")}
+ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig}
+# Which envs each algo can train, and which schemes it implements (PBA with soft-Q is not in the paper).
+ALGO_ENVS = {"ac_tabular": ("puddle_jump",), "soft_q": ("puddle_jump",)}
+ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back"), "soft_q": ("none", "pbrs")}
 
 
 def register_configs() -> None:
@@ -83,20 +99,33 @@ def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
 def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config."""
     algo, env, scheme = cfg.algo.name, cfg.env.name, cfg.scheme.name
+    _require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
     _require(env in ALGO_ENVS.get(algo, ()), "algo", algo,
              f"env={env} is trained by algo in {[a for a, e in ALGO_ENVS.items() if env in e]}")
     _require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
     _require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
     _require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
-    for key in ("lr_actor", "lr_critic"):
+    for key in ("lr_actor", "lr_critic", "lr"):
         if key in cfg.algo:
             _require(cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key], "a learning rate > 0")
+    if algo == "soft_q":
+        _require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
+                 "< 1 for soft_q (with gamma = 1 the entropy bonus alpha*ln 5 per step outweighs the "
+                 "-0.05 step cost and soft values grow without bound)")
+        _require(cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha, "a temperature > 0")
+        _require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
+        _require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
+    _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence",
+             "scheme.terminal_potential", cfg.scheme.terminal_potential,
+             "0 (a non-zero terminal potential is only for experiment=soft_q_equivalence)")
     if env == "puddle_jump":
         e = cfg.env
         _require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
         _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
         _require(e.u1 > e.u0, "env.u1", e.u1, f"a value > env.u0={e.u0}")
         _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
+        _require(e.p_jump > 0 or cfg.task != "exact", "env.p_jump", e.p_jump,
+                 "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
         _require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction,
                  "a fraction in (0, 1]")
 

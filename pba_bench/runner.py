@@ -6,15 +6,16 @@ import time
 from collections.abc import Callable
 from pathlib import Path
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import config as config_mod
-from pba_bench import exact, files, metrics
+from pba_bench import exact, files, metrics, shaping
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers import ac_tabular
+from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
 
-TRAINERS = {"ac_tabular": ac_tabular.train}
+TRAINERS = {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}
 
 
 def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
@@ -34,27 +35,78 @@ def convergence(env, result: RunResult) -> tuple[dict, int | None]:
 
 
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
-    """Validate ``cfg``, train, and write the run directory; returns the summary written."""
+    """Validate ``cfg``, run its task, and write the run directory; returns the summary written.
+
+    ``summary.json`` is removed first and written last, so a crash never leaves a stale one.
+    """
     config_mod.validate(cfg)
     env, scheme, algo = config_mod.to_objects(cfg)
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    # A stale summary would mark a half-rewritten run complete: drop it before anything else.
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
     files.write_atomic(run_dir / files.CONFIG, OmegaConf.to_yaml(cfg, resolve=True))
     tic = time.perf_counter()
-    result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
+    if cfg.task == "train":
+        summary = _train(cfg, env, scheme, algo, run_dir, on_progress)
+    elif cfg.task == "soft_q_equivalence":
+        summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
+                                                          cfg.scheme.terminal_potential)}
+    else:
+        summary = {"task": cfg.task, **exact_analysis(env)}
     wall = time.perf_counter() - tic
-    files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
-    extra, n_conv = convergence(env, result)
-    summary = {"status": result.status, **metrics.summarize(result.curve, n_conv), **extra,
-               "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None}}
+    steps = summary.get("env_steps")
+    summary["timing"] = {"wall_s": wall, "steps_per_s": steps / wall if steps and wall > 0 else None}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
 
 
+def _train(cfg, env, scheme, algo, run_dir: Path, on_progress) -> dict:
+    result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
+    files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
+    extra, n_conv = convergence(env, result)
+    return {"status": result.status, **metrics.summarize(result.curve, n_conv), **extra}
+
+
+def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
+    """J*, the best memoryless policy at the aliased observation, its episode length, PBRS check."""
+    model = pj.exact_model(env.p_jump, env.alias)
+    best = exact.best_memoryless_policy(model)
+    aliased_obs = pj.state_index(*pj.ALIAS_TARGET)
+    phi_s, _ = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
+    visits = best.evaluation.visits
+    return {
+        "p_jump": env.p_jump,
+        "alias": env.alias,
+        "j_star_mdp": best.j_star_mdp,
+        "j_best_memoryless": best.evaluation.J,
+        "certified_optimal": bool(best.j_star_mdp - best.evaluation.J < 1e-9),
+        "policy_at_aliased_observation": dict(zip(pj.ACTION_NAMES, best.pi[aliased_obs].tolist())),
+        "deterministic": bool(np.isin(best.pi, (0.0, 1.0)).all()),
+        "expected_episode_length": best.evaluation.expected_length,
+        "expected_visits": {f"{pj.ALIAS_TARGET}": float(visits[pj.state_index(*pj.ALIAS_TARGET)]),
+                            f"{pj.ALIASED_CELL}": float(visits[pj.state_index(*pj.ALIASED_CELL)])},
+        "j_pbrs_shaped": shaped.J,
+        "j_pbrs_shaped_plus_phi_s0": shaped.J + float(phi_s[model.start]),
+    }
+
+
 def one_line(summary: dict) -> str:
-    """A short human summary of a run."""
+    """A short human summary of a run (a few lines for the experiments)."""
+    task = summary.get("task", "train")
+    if task == "soft_q_equivalence":
+        return (f"max |dQ - dQ'| = {summary['max_abs_delta_q_gap']:.3g} over {summary['steps_compared']} updates "
+                f"({summary['terminal_transitions']} terminal), max |Q' - Q - phi| = "
+                f"{summary['max_abs_q_gap_final']:.3g}, actions agree: {summary['actions_agree']}")
+    if task == "exact":
+        probs = ", ".join(f"{a} {p:.4f}" for a, p in summary["policy_at_aliased_observation"].items())
+        return (f"p_jump={summary['p_jump']} alias={summary['alias']}\n"
+                f"  J* (fully observed) = {summary['j_star_mdp']:.6f}\n"
+                f"  best memoryless J   = {summary['j_best_memoryless']:.6f} "
+                f"(certified optimal: {summary['certified_optimal']}, deterministic: {summary['deterministic']})\n"
+                f"  its action probabilities at the aliased observation {pj.ALIAS_TARGET}: {probs}\n"
+                f"  expected visits {summary['expected_visits']}\n"
+                f"  expected episode length = {summary['expected_episode_length']:.6f}")
     conv = summary["episodes_to_converge"]
     return (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
             f"success(last 50)={summary['success_rate_last_50']:.0%}  "

@@ -3,7 +3,8 @@
     python scripts/bench.py            # everything
     python scripts/bench.py --quick    # fewer steps, for a smoke check
 
-Rows: tabular AC-PBA compiled vs its plain Python reference loop (same config, same seed).
+Rows: tabular AC-PBA compiled vs its plain Python reference loop (same config, same seed);
+compiled soft-Q, against the same plain loop.
 """
 
 from __future__ import annotations
@@ -14,8 +15,8 @@ import time
 
 import numpy as np
 
-from pba_bench.config import AcTabularConfig, PuddleJumpConfig
-from pba_bench.trainers import ac_tabular
+from pba_bench.config import AcTabularConfig, PuddleJumpConfig, SoftQConfig
+from pba_bench.trainers import ac_tabular, soft_q
 
 
 def steps_per_second(fn, *args) -> tuple[float, int]:
@@ -35,6 +36,9 @@ def bench_tabular(quick: bool) -> list[tuple[str, float, str, float]]:
         ref, _ = steps_per_second(ac_tabular.train_reference, env, scheme, algo, 0, ref_episodes)
         rows.append((f"tabular AC-PBA ({scheme}), compiled", fast, "plain Python loop", fast / ref))
         rows.append((f"tabular AC-PBA ({scheme}), plain Python loop", ref, "-", 1.0))
+    soft_q.train(env, "pbrs", SoftQConfig(), 0, 1)  # compile
+    sq, _ = steps_per_second(soft_q.train, env, "pbrs", SoftQConfig(), 0, fast_episodes // 10)
+    rows.append(("tabular soft-Q (pbrs), compiled", sq, "plain AC-PBA loop", sq / ref))
     return rows
 
 

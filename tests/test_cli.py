@@ -83,6 +83,11 @@ def test_multirun_of_four(tmp_path):
     (["seed=1.5"], "seed=1.5"),
     (["seed=abc"], "seed=abc"),
     (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
+    (["algo=soft_q", "scheme=ahead"], "scheme=ahead"),
+    (["algo=soft_q", "scheme=pbrs", "algo.gamma=1.0"], "algo.gamma=1.0"),
+    (["algo=soft_q", "scheme=pbrs", "algo.q_init=warm"], "algo.q_init=warm"),
+    (["scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
+    (["experiment=exact", "env.p_jump=0"], "env.p_jump=0"),
 ])
 def test_bad_input_is_one_line_before_training(tmp_path, args, key):
     flags = [a for a in args if a.startswith("-")]
@@ -103,7 +108,7 @@ def test_algo_that_cannot_train_env_is_rejected():
     from pba_bench import config
 
     cfg = OmegaConf.create({"algo": {"name": "ac_tabular", "gamma": 1.0}, "env": {"name": "mountain_car"},
-                            "scheme": {"name": "none"}, "episodes": 1})
+                            "scheme": {"name": "none"}, "episodes": 1, "task": "train"})
     with pytest.raises(ConfigError, match="algo=ac_tabular"):
         config.validate(cfg)
 
@@ -129,3 +134,20 @@ def test_configs_ship_in_the_wheel_and_the_app_runs_from_it(tmp_path):
                           text=True, env={"PYTHONPATH": str(site), "PATH": ""}, timeout=300)
     assert proc.returncode == 0, proc.stderr
     assert (tmp_path / "w/summary.json").is_file()
+
+
+def test_experiment_soft_q_equivalence(tmp_path):
+    cli(tmp_path, "experiment=soft_q_equivalence", "episodes=30", "env.p_jump=0.5", "hydra.run.dir=eq")
+    s = json.loads((tmp_path / "eq/summary.json").read_text())
+    assert s["task"] == "soft_q_equivalence" and s["actions_agree"] and s["max_abs_delta_q_gap"] < 1e-9
+    cli(tmp_path, "experiment=soft_q_equivalence", "episodes=30", "env.p_jump=0.5",
+        "scheme.terminal_potential=1.0", "hydra.run.dir=eq1")
+    assert json.loads((tmp_path / "eq1/summary.json").read_text())["max_abs_delta_q_gap"] > 0.05
+
+
+def test_experiment_exact_prints_the_memoryless_optimum(tmp_path):
+    proc = cli(tmp_path, "experiment=exact", "hydra.run.dir=ex")
+    assert "J* (fully observed) = 998.950000" in proc.stdout
+    assert "expected episode length = 21.000000" in proc.stdout
+    s = json.loads((tmp_path / "ex/summary.json").read_text())
+    assert s["deterministic"] and s["certified_optimal"] and s["policy_at_aliased_observation"]["up"] == 1.0

@@ -18,6 +18,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 import gymnasium as gym
+import numba
 import numpy as np
 
 SIZE = 10
@@ -77,6 +78,21 @@ TARGET.flags.writeable = False
 RANDOM_JUMP.flags.writeable = False
 GOAL_STATE = state_index(*GOAL)
 START_STATE = state_index(*START)
+
+
+@numba.njit(cache=True)
+def transition(s, a, rng, p_jump):
+    """(next state, reward, terminated) for action ``a`` in state ``s``.
+
+    Draws ``rng.random()`` exactly once for a jump from row 1 or 3 and never otherwise: every
+    consumer (the gymnasium ``step``, the compiled trainers) shares this one stream discipline.
+    """
+    s2 = TARGET[s, a]
+    if RANDOM_JUMP[s, a] and not rng.random() < p_jump:
+        s2 = s
+    terminated = s2 == GOAL_STATE
+    reward = STEP_REWARD + (GOAL_REWARD if terminated else 0.0)
+    return s2, reward, terminated
 
 
 def observation_map(alias: bool) -> np.ndarray:
@@ -162,13 +178,7 @@ class PuddleJumpEnv(gym.Env):
         return self._observe()
 
     def step(self, action):
-        a = int(action)
-        s = self._state
-        next_state = int(TARGET[s, a])
-        if RANDOM_JUMP[s, a] and not self.np_random.random() < self.p_jump:
-            next_state = s
-        self._state = next_state
-        terminated = next_state == GOAL_STATE
-        reward = STEP_REWARD + (GOAL_REWARD if terminated else 0.0)
+        next_state, reward, terminated = transition.py_func(self._state, int(action), self.np_random, self.p_jump)
+        self._state = int(next_state)
         obs, info = self._observe()
-        return obs, reward, terminated, False, info
+        return obs, float(reward), bool(terminated), False, info

@@ -20,7 +20,6 @@ plain Python loop over the gymnasium env, the oracle). A test proves their curve
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 
 import gymnasium as gym
@@ -31,40 +30,9 @@ from pba_bench import shaping
 from pba_bench.config import AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult
+from pba_bench.trainers.tabular_policy import sample_action, softmax_row
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
-
-
-@numba.njit(cache=True)
-def softmax_row(theta, o, probs):
-    """probs[:] = softmax(theta[o]) with the max subtracted; ``math.exp`` so both loops agree bitwise."""
-    n = theta.shape[1]
-    m = theta[o, 0]
-    for b in range(1, n):
-        if theta[o, b] > m:
-            m = theta[o, b]
-    z = 0.0
-    for b in range(n):
-        probs[b] = math.exp(theta[o, b] - m)
-        z += probs[b]
-    for b in range(n):
-        probs[b] /= z
-
-
-# The helpers below do not call each other, so that their ``.py_func`` versions make the
-# reference loop plain Python throughout.
-
-
-@numba.njit(cache=True)
-def sample_action(probs, u):
-    """Inverse-CDF draw from the distribution ``probs`` with the uniform ``u``."""
-    c = 0.0
-    n = probs.shape[0]
-    for b in range(n - 1):
-        c += probs[b]
-        if u < c:
-            return b
-    return n - 1
 
 
 @numba.njit(cache=True)
@@ -82,10 +50,9 @@ def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, prob
 
 @numba.njit(cache=True)
 def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached,
-                  obs_of, target_of, random_jump, p_jump, max_steps, phi_s, phi_sa,
+                  obs_of, p_jump, max_steps, phi_s, phi_sa,
                   scheme, gamma, lr_actor, lr_critic):
     probs = np.empty(theta.shape[1])
-    goal = pj.GOAL_STATE
     for ep in range(first, first + count):
         s = pj.START_STATE
         o = obs_of[s]
@@ -96,11 +63,7 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
         shaped_ret = 0.0
         t = 0
         while True:
-            s2 = target_of[s, a]
-            if random_jump[s, a] and not rng.random() < p_jump:
-                s2 = s
-            terminated = s2 == goal
-            r = pj.STEP_REWARD + (pj.GOAL_REWARD if terminated else 0.0)
+            s2, r, terminated = pj.transition(s, a, rng, p_jump)
             t += 1
             truncated = (not terminated) and t >= max_steps
             o2 = obs_of[s2]
@@ -149,8 +112,8 @@ def train(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int, 
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
-                      curve["length"], curve["reached_goal"], pj.observation_map(env.alias),
-                      pj.TARGET, pj.RANDOM_JUMP, env.p_jump, env.max_episode_steps, phi_s, phi_sa,
+                      curve["length"], curve["reached_goal"], pj.observation_map(env.alias), env.p_jump,
+                      env.max_episode_steps, phi_s, phi_sa,
                       shaping.scheme_id(scheme), algo.gamma, algo.lr_actor, algo.lr_critic)
         if on_progress is not None:
             on_progress(first + count)
