@@ -15,8 +15,12 @@ episodes: ${env.default_episodes}  # per-env default: 300 for the gridworld
 name: default                      # the sweep's identity: outputs/sweeps/${name}
 progress: true                     # progress bar for a single run
 task: train                        # what a job does; experiments set it
+resume: true                       # -m skips complete runs; false retrains every run in place
 
 hydra:
+  callbacks:
+    report:  # at the end of a multirun: runs.csv, convergence table, comparisons, figures
+      _target_: pba_bench.report.callback.ReportCallback
   run:
     dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${task}_${env.name}_${scheme.name}_seed${seed}
   sweep:
@@ -25,4 +29,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [name, progress]
+        exclude_keys: [name, progress, resume]

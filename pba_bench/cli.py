@@ -20,6 +20,7 @@ from omegaconf.errors import OmegaConfBaseException
 from pba_bench import config as config_mod
 from pba_bench import runner
 from pba_bench.exact import SingularPolicyError
+from pba_bench.sweep import SweepMismatchError
 
 _INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
 RANGE_KEYS = ("seed",)  # integer keys whose values may be written as inclusive ranges a-b
@@ -112,6 +113,20 @@ def one_line_error(exc: BaseException) -> str:
     return text
 
 
+THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMBA_NUM_THREADS")
+
+
+def pin_threads_for_launcher(argv: list[str]) -> None:
+    """With a parallel or cluster launcher, give every worker one BLAS/torch/numba thread.
+
+    Workers inherit the environment, and these variables are read when those libraries load,
+    so they are set here, before any worker starts (a user's own setting wins).
+    """
+    if any(a.startswith("hydra/launcher=") and a.split("=", 1)[1] != "basic" for a in argv):
+        for var in THREAD_VARS:
+            os.environ.setdefault(var, "1")
+
+
 def _register_sweeper() -> None:
     # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
     # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
@@ -132,9 +147,10 @@ def main(argv: list[str] | None = None) -> None:
     os.environ["HYDRA_FULL_ERROR"] = "1"
     try:
         argv = rewrite_ranges(argv)
+        pin_threads_for_launcher(argv)
         sys.argv = [sys.argv[0] if sys.argv else "pba-bench", *argv]
         hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(task)()
-    except config_mod.ConfigError as exc:
+    except (config_mod.ConfigError, SweepMismatchError) as exc:
         _exit_with_error(str(exc))
     except (HydraException, OmegaConfBaseException) as exc:
         _exit_with_error(one_line_error(exc))

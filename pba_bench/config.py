@@ -69,6 +69,7 @@ class Config:
     name: str = "default"
     progress: bool = True
     task: str = "train"  # train | soft_q_equivalence | exact (set by conf/experiment/*)
+    resume: bool = True  # a sweep skips runs that are already complete
 
 
 ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig}

@@ -30,6 +30,12 @@ def write_atomic(path: Path, text: str) -> None:
         raise
 
 
+def remove_stale_temporaries(run_dir: Path) -> None:
+    """Delete temp files an interrupted write left behind (they never look like results)."""
+    for tmp in Path(run_dir).glob(".*.tmp"):
+        tmp.unlink(missing_ok=True)
+
+
 def curve_csv_text(curve: dict) -> str:
     """The CSV text of a curve: an ``episode`` column (1-based) then the curve's columns in order."""
     n = len(next(iter(curve.values())))

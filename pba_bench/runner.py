@@ -44,6 +44,7 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
+    files.remove_stale_temporaries(run_dir)
     files.write_atomic(run_dir / files.CONFIG, OmegaConf.to_yaml(cfg, resolve=True))
     tic = time.perf_counter()
     if cfg.task == "train":

@@ -1,7 +1,10 @@
-"""The ``pba`` sweeper: expand the whole sweep, compose and validate every job, then launch.
+"""The ``pba`` sweeper: expand the whole sweep, compose and validate every job, skip the complete
+ones, then launch the rest.
 
-Hydra discovers it because it lives in the ``hydra_plugins`` namespace package; ``conf/config.yaml``
-selects it for ``-m``. A bad value anywhere in the sweep stops it before the first job trains.
+Hydra discovers it because it lives in the ``hydra_plugins`` namespace package (``pba_bench.cli``
+also registers it explicitly); ``conf/config.yaml`` selects it for ``-m``. A bad value anywhere
+in the sweep, or a stored run made with another config, stops it before the first job trains.
+Skipping happens here, before launch, so a cluster launcher never receives a finished run.
 """
 
 from __future__ import annotations
@@ -19,7 +22,7 @@ from hydra.plugins.sweeper import Sweeper
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from pba_bench import cli, config
+from pba_bench import cli, config, sweep
 
 
 @dataclass
@@ -57,17 +60,25 @@ class PbaSweeper(Sweeper):
         parser = OverridesParser.create(config_loader=self.hydra_context.config_loader)
         params = [f"{k}={v}" for k, v in self.params.items()]
         overrides = parser.parse_overrides(params + list(arguments))
-        jobs = BasicSweeper.split_arguments(overrides, None)[0]
-        for job in jobs:
+        all_jobs = BasicSweeper.split_arguments(overrides, None)[0]
+        jobs = []
+        for job in all_jobs:
             cfg = self.hydra_context.config_loader.load_sweep_config(self.config, list(job))
+            run_dir = Path(cfg.hydra.sweep.dir) / str(cfg.hydra.sweep.subdir)
             with open_dict(cfg):
                 del cfg["hydra"]
             config.validate(cfg)
+            if not (cfg.resume and sweep.is_complete(run_dir, cfg)):
+                jobs.append(job)
+        skipped = len(all_jobs) - len(jobs)
+        if skipped:
+            print(f"pba-bench: {skipped} of {len(all_jobs)} runs already complete, skipped; "
+                  f"launching {len(jobs)}", flush=True)
         os.environ[cli.SWEEP_SIZE_ENV] = str(len(jobs))
         sweep_dir = Path(self.config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
-        batch = self.max_batch_size or len(jobs)
+        batch = self.max_batch_size or max(1, len(jobs))
         returns = []
         for start in range(0, len(jobs), batch):
             results = self.launcher.launch(jobs[start:start + batch], initial_job_idx=start)

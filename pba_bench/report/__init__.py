@@ -1,0 +1,86 @@
+"""Sweep reports from files on disk: runs.csv, convergence table, comparisons, figures.
+
+``report(dirs, out_dir)`` is what the sweep-end callback and ``pba-bench-report`` both call.
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import pandas as pd
+
+from pba_bench import files
+from pba_bench.report import figures, tables
+from pba_bench.report.collect import NoRunsError, collect, group_keys
+
+__all__ = ["NoRunsError", "report"]
+
+TITLE_KEYS = ("algo.name", "env.p_jump", "env.alias", "env.action_cost", "episodes")
+
+
+def _title(env: str, runs: pd.DataFrame, keys: list[str]) -> str:
+    fixed = [f"{k}={runs[k].iloc[0]}" for k in TITLE_KEYS if k in runs and k not in keys and runs[k].notna().all()]
+    return f"{env}: " + ", ".join(fixed) + f" ({len(runs)} runs)"
+
+
+def report(dirs: list[Path], out_dir: Path) -> dict:
+    """Write the report of every complete training run under ``dirs`` into ``out_dir``.
+
+    Groups are the resolved keys that vary across one env's runs, except the seed; several envs are
+    reported side by side. Returns {"outputs": [paths], "problems": [lines], "runs": n}.
+    Raises ``NoRunsError`` when there is nothing to report.
+    """
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    col = collect([Path(d) for d in dirs])
+    written = []
+
+    def save(name: str, text: str) -> None:
+        files.write_atomic(out_dir / name, text)
+        written.append(out_dir / name)
+
+    varying = {}
+    conv_md, conv_csv, comp_md, comp_csv, panels, titles, pj = [], [], [], [], {}, {}, []
+    envs = sorted(col.runs["env.name"].unique())
+    if len(envs) > 1:
+        col.problems.append(f"runs of {len(envs)} envs ({', '.join(envs)}): each is reported on its own")
+    for env in envs:
+        runs = col.runs[col.runs["env.name"] == env]
+        other_envs_keys = [c for c in runs if c.split(".")[0] in {"env", "algo", "scheme"} and runs[c].isna().all()]
+        runs = runs.drop(columns=other_envs_keys)
+        keys = group_keys(runs)
+        varying[env] = keys
+        title = _title(env, runs, keys)
+        conv = tables.convergence_table(runs, keys)
+        conv_md.append(tables.convergence_markdown(conv, keys, title))
+        conv_csv.append(conv.assign(**{"env.name": env}))
+        comp = tables.comparisons(runs, keys)
+        comp_md.append(tables.comparisons_markdown(comp, keys, title))
+        if not comp.empty:
+            comp_csv.append(comp.assign(**{"env.name": env}))
+        bands = figures.curve_bands(runs, col.curves, keys)
+        if not bands.empty:
+            panels[env], titles[env] = bands.assign(**{"env.name": env}), title
+        if "env.p_jump" in keys:
+            pj.append((env, figures.p_jump_points(runs, keys), title))
+
+    all_keys = sorted({k for ks in varying.values() for k in ks} | {"env.name", "seed"})
+    cols = ["run", *[k for k in all_keys if k in col.runs]]
+    summary_cols = [c for c in col.runs.columns if c not in cols and c.split(".")[0] not in {"env", "scheme", "algo"}
+                    and c not in {"episodes", "name", "progress", "resume", "task"}]
+    save("runs.csv", col.runs[cols + summary_cols].to_csv(index=False, lineterminator="\n"))
+    save("convergence_table.md", "# Convergence\n\n" + "\n".join(conv_md))
+    save("convergence_table.csv", pd.concat(conv_csv, ignore_index=True).to_csv(index=False, lineterminator="\n"))
+    save("comparisons.md", "# Each scheme against none\n\n" + "\n".join(comp_md))
+    if comp_csv:
+        save("comparisons.csv", pd.concat(comp_csv, ignore_index=True).to_csv(index=False, lineterminator="\n"))
+    if panels:
+        save("curves.csv", pd.concat(panels.values(), ignore_index=True).to_csv(index=False, lineterminator="\n"))
+        figures.plot_curves(panels, titles, out_dir / "curves.png")
+        written.append(out_dir / "curves.png")
+    for env, points, title in pj:
+        suffix = "" if len(pj) == 1 else f"_{env}"
+        save(f"p_jump{suffix}.csv", points.to_csv(index=False, lineterminator="\n"))
+        figures.plot_p_jump(points, title, out_dir / f"p_jump{suffix}.png")
+        written.append(out_dir / f"p_jump{suffix}.png")
+    return {"outputs": written, "problems": col.problems, "runs": len(col.runs)}

@@ -1,0 +1,29 @@
+"""``pba-bench-report DIR... [--out OUT]``: the sweep report for any folders of runs, merged."""
+
+from __future__ import annotations
+
+import argparse
+import sys
+from pathlib import Path
+
+from pba_bench.report import NoRunsError, report
+
+
+def main(argv: list[str] | None = None) -> None:
+    """Report every complete run under the given folders into ``--out`` (default: the first folder)."""
+    parser = argparse.ArgumentParser(prog="pba-bench-report", description=__doc__.splitlines()[0])
+    parser.add_argument("dirs", nargs="+", type=Path, help="folders of runs (searched recursively)")
+    parser.add_argument("--out", type=Path, help="where to write the report (default: the first folder)")
+    args = parser.parse_args(argv)
+    try:
+        out = report(args.dirs, args.out or args.dirs[0])
+    except NoRunsError as exc:
+        print(f"pba-bench-report: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    for problem in out["problems"]:
+        print(f"pba-bench-report: note: {problem}", file=sys.stderr)
+    print(f"pba-bench-report: {out['runs']} runs -> " + ", ".join(str(p) for p in out["outputs"]))
+
+
+if __name__ == "__main__":
+    main()

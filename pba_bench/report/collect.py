@@ -1,0 +1,86 @@
+"""Runs on disk -> one table of runs and their curves. Reads files only, never trains."""
+
+from __future__ import annotations
+
+import json
+from dataclasses import dataclass, field
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from omegaconf import OmegaConf
+
+from pba_bench import files
+from pba_bench.sweep import NON_RESULT_KEYS
+
+# Keys that never define a group: the seed is what a group aggregates over.
+NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
+
+
+class NoRunsError(ValueError):
+    """No complete training run was found under the given folders."""
+
+
+@dataclass
+class Collection:
+    """Complete training runs: ``runs`` (one row per run: config keys + summary) and their curves."""
+
+    runs: pd.DataFrame
+    curves: dict[str, pd.DataFrame]
+    problems: list[str] = field(default_factory=list)
+
+
+def group_keys(runs: pd.DataFrame) -> list[str]:
+    """The resolved config keys that vary across ``runs`` (one env's runs), except the seed."""
+    config_cols = [c for c in runs.columns if c.split(".")[0] in {"env", "scheme", "algo"} or c == "episodes"]
+    return [c for c in config_cols if c not in NON_GROUP_KEYS
+            and runs[c].astype(str).nunique(dropna=False) > 1]
+
+
+def _flat(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        if isinstance(v, dict):
+            out.update(_flat(v, f"{prefix}{k}."))
+        else:
+            out[f"{prefix}{k}"] = v
+    return out
+
+
+def collect(dirs: list[Path]) -> Collection:
+    """Every complete training run (a folder with ``summary.json`` and ``config.yaml``) under ``dirs``.
+
+    Unreadable files are skipped and named in ``problems``; a run whose ``curve.csv`` is corrupt
+    keeps its summary row but has no curve. Raises ``NoRunsError`` if nothing is left.
+    """
+    rows, curves, problems = [], {}, []
+    for top in dirs:
+        top = Path(top)
+        if not top.is_dir():
+            problems.append(f"{top}: not a folder")
+            continue
+        for summary_path in sorted(top.rglob(files.SUMMARY)):
+            run_dir = summary_path.parent
+            try:
+                summary = json.loads(summary_path.read_text())
+                config = OmegaConf.to_container(OmegaConf.load(run_dir / files.CONFIG), resolve=True)
+            except Exception as exc:  # user data: report it, keep going
+                problems.append(f"{run_dir}: unreadable summary.json or config.yaml ({type(exc).__name__})")
+                continue
+            if config.get("task", "train") != "train":
+                continue
+            key = str(run_dir)
+            row = {"run": key, **_flat(config), **_flat(summary)}
+            try:
+                curve = pd.read_csv(run_dir / files.CURVE)
+                if "env_return" not in curve or len(curve) != summary.get("episodes") or \
+                        not np.isfinite(curve["env_return"].to_numpy(float)).all():
+                    raise ValueError("wrong columns or length")
+                curves[key] = curve
+            except Exception as exc:
+                problems.append(f"{run_dir}: corrupt or missing curve.csv ({exc}); its summary is used, its curve is not")
+            rows.append(row)
+    if not rows:
+        where = ", ".join(str(d) for d in dirs)
+        raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}")
+    return Collection(runs=pd.DataFrame(rows), curves=curves, problems=problems)

@@ -1,0 +1,86 @@
+"""Figures (matplotlib, Agg): learning curves with bootstrap bands, and return vs p_jump."""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from pba_bench.report import stats  # noqa: E402
+
+
+def _name(keys, values) -> str:
+    values = values if isinstance(values, tuple) else (values,)
+    return ", ".join(f"{k.removesuffix('.name')}={v}" for k, v in zip(keys, values)) or "all"
+
+
+def curve_bands(runs: pd.DataFrame, curves: dict, keys: list[str]) -> pd.DataFrame:
+    """Per group and episode: mean env_return across seeds and its 95 % bootstrap band.
+
+    One vectorised bootstrap per group (seeds x episodes), not one call per episode. Runs
+    without a readable curve are left out.
+    """
+    frames = []
+    for values, g in (runs.groupby(keys, sort=True, dropna=False) if keys else [((), runs)]):
+        stack = [curves[r]["env_return"].to_numpy(float) for r in g["run"] if r in curves]
+        if not stack:
+            continue
+        n = min(len(c) for c in stack)
+        data = np.stack([c[:n] for c in stack])
+        low, high = stats.bootstrap_mean_ci(data)
+        frames.append(pd.DataFrame({"group": _name(keys, values), "episode": np.arange(1, n + 1),
+                                    "mean_env_return": data.mean(axis=0), "ci_low": low, "ci_high": high,
+                                    "seeds": len(stack)}))
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def plot_curves(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: Path) -> None:
+    """curves.png: one panel per env, one line per group with its band."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 4.5), squeeze=False)
+    for ax, (env, bands) in zip(axes[0], panels.items()):
+        for group, b in bands.groupby("group", sort=False):
+            line, = ax.plot(b.episode, b.mean_env_return, label=f"{group} ({b.seeds.iloc[0]} seeds)", lw=1.2)
+            ax.fill_between(b.episode, b.ci_low, b.ci_high, color=line.get_color(), alpha=0.2, lw=0)
+        ax.set_xlabel("episode")
+        ax.set_ylabel("mean env return (95 % bootstrap band)")
+        ax.set_title(titles[env], fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def p_jump_points(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
+    """Mean return over the first 100 episodes vs p_jump, per group of the other keys, with 95 % CIs."""
+    others = [k for k in keys if k != "env.p_jump"]
+    rows = []
+    for values, g in (runs.groupby(others, sort=True, dropna=False) if others else [((), runs)]):
+        for p, s in g.groupby("env.p_jump", sort=True):
+            x = s["mean_return_first_100"].to_numpy(float)
+            low, high = stats.bootstrap_mean_ci(x)
+            rows.append({"group": _name(others, values), "p_jump": p, "runs": len(x),
+                         "mean_return_first_100": float(x.mean()), "ci_low": low, "ci_high": high})
+    return pd.DataFrame(rows)
+
+
+def plot_p_jump(points: pd.DataFrame, title: str, path: Path) -> None:
+    """p_jump.png: the paper's second gridworld figure."""
+    fig, ax = plt.subplots(figsize=(7, 4.5))
+    for group, g in points.groupby("group", sort=False):
+        yerr = np.vstack([g.mean_return_first_100 - g.ci_low, g.ci_high - g.mean_return_first_100])
+        ax.errorbar(g.p_jump, g.mean_return_first_100, yerr=np.nan_to_num(yerr), marker="o", capsize=3,
+                    label=group)
+    ax.set_xlabel("jump success probability p_j")
+    ax.set_ylabel("mean return, first 100 episodes (95 % CI)")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)

@@ -1,0 +1,58 @@
+"""Statistics for the report, all from scipy.stats (no hand-rolled intervals or tests)."""
+
+from __future__ import annotations
+
+import numpy as np
+from scipy import stats
+
+CONFIDENCE = 0.95
+N_RESAMPLES = 9999
+SEED = 0  # fixed, so a report is reproducible
+
+
+def wilson_interval(successes: int, n: int) -> tuple[float, float]:
+    """95 % Wilson score interval of a proportion."""
+    ci = stats.binomtest(int(successes), int(n)).proportion_ci(confidence_level=CONFIDENCE, method="wilson")
+    return float(ci.low), float(ci.high)
+
+
+def _mean(x, axis=-1):
+    return np.mean(x, axis=axis)
+
+
+def bootstrap_mean_ci(values: np.ndarray) -> tuple[float, float]:
+    """95 % percentile-bootstrap CI of the mean along the first axis (NaN for fewer than 2 values).
+
+    ``values`` may be 2-D (seeds x episodes): one vectorised bootstrap gives a CI per column.
+    """
+    values = np.asarray(values, float)
+    if values.shape[0] < 2:
+        nan = np.full(values.shape[1:], np.nan) if values.ndim > 1 else np.nan
+        return nan, nan
+    res = stats.bootstrap((values,), _mean, axis=0, vectorized=True, confidence_level=CONFIDENCE,
+                          n_resamples=N_RESAMPLES, method="percentile", rng=np.random.default_rng(SEED))
+    if values.ndim > 1:
+        return res.confidence_interval.low, res.confidence_interval.high
+    return float(res.confidence_interval.low), float(res.confidence_interval.high)
+
+
+def _diff(x, y, axis=-1):
+    return np.mean(x, axis=axis) - np.mean(y, axis=axis)
+
+
+def compare_means(x: np.ndarray, y: np.ndarray) -> dict:
+    """Difference of means x - y, its 95 % bootstrap CI and a two-sided permutation-test p-value."""
+    x, y = np.asarray(x, float), np.asarray(y, float)
+    out = {"diff": float(x.mean() - y.mean()), "ci_low": np.nan, "ci_high": np.nan, "p_value": np.nan}
+    if len(x) < 2 or len(y) < 2:
+        return out
+    if np.ptp(np.r_[x, y]) == 0:
+        out.update(ci_low=0.0, ci_high=0.0, p_value=1.0)
+        return out
+    boot = stats.bootstrap((x, y), _diff, vectorized=True, confidence_level=CONFIDENCE, n_resamples=N_RESAMPLES,
+                           method="percentile", rng=np.random.default_rng(SEED))
+    perm = stats.permutation_test((x, y), _diff, permutation_type="independent", vectorized=True,
+                                  n_resamples=N_RESAMPLES, alternative="two-sided", rng=np.random.default_rng(SEED))
+    out.update(ci_low=float(boot.confidence_interval.low), ci_high=float(boot.confidence_interval.high),
+               p_value=float(perm.pvalue))
+    return out

@@ -1,0 +1,67 @@
+"""Run identity and completeness: what the sweeper needs to resume a sweep.
+
+A stored run is complete when its ``summary.json`` exists and its stored resolved ``config.yaml``
+equals the config the sweep would run now (keys that do not change results are ignored).
+"""
+
+from __future__ import annotations
+
+from pathlib import Path
+
+from omegaconf import DictConfig, OmegaConf
+
+from pba_bench import files
+
+# Keys that name or present a run but never change what it computes.
+NON_RESULT_KEYS = ("name", "progress", "resume")
+
+
+class SweepMismatchError(ValueError):
+    """A stored complete run was made with a different config than the sweep asks for now."""
+
+
+def result_config(cfg: DictConfig | dict) -> dict:
+    """The resolved, result-relevant part of a task config, as plain nested dicts."""
+    data = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else dict(cfg)
+    data.pop("hydra", None)
+    for key in NON_RESULT_KEYS:
+        data.pop(key, None)
+    return data
+
+
+def _flatten(d: dict, prefix: str = "") -> dict:
+    out = {}
+    for k, v in d.items():
+        key = f"{prefix}{k}"
+        if isinstance(v, dict):
+            out.update(_flatten(v, key + "."))
+        else:
+            out[key] = v
+    return out
+
+
+def differing_keys(stored: dict, wanted: dict) -> list[str]:
+    """Dotted keys whose values differ between two config dicts (present in either)."""
+    a, b = _flatten(stored), _flatten(wanted)
+    return sorted(k for k in a.keys() | b.keys() if a.get(k, "<missing>") != b.get(k, "<missing>"))
+
+
+def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
+    """True if ``run_dir`` holds a finished run of ``cfg``; raises ``SweepMismatchError`` if of another.
+
+    A folder without ``summary.json`` (never started, or interrupted) is incomplete.
+    """
+    run_dir = Path(run_dir)
+    if files.read_summary(run_dir) is None:
+        return False
+    stored_path = run_dir / files.CONFIG
+    stored = result_config(OmegaConf.load(stored_path)) if stored_path.is_file() else {}
+    diff = differing_keys(stored, result_config(cfg))
+    if diff:
+        flat_stored, flat_wanted = _flatten(stored), _flatten(result_config(cfg))
+        shown = ", ".join(f"{k}: {flat_stored.get(k, '<missing>')} -> {flat_wanted.get(k, '<missing>')}"
+                          for k in diff[:5])
+        raise SweepMismatchError(
+            f"{run_dir} holds a complete run made with a different config ({shown}); choose a new "
+            f"name=... for this sweep, or pass resume=false to retrain it in place")
+    return True
