@@ -16,6 +16,7 @@ name: default                      # the sweep's identity: outputs/sweeps/${name
 progress: true                     # progress bar for a single run
 task: train                        # what a job does; experiments set it
 resume: true                       # -m skips complete runs; false retrains every run in place
+batch_size: 40                     # -m packs up to this many compatible runs into one job (1: no packing)
 
 hydra:
   callbacks:
@@ -29,4 +30,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [name, progress, resume]
+        exclude_keys: [name, progress, resume, batch_size, batch_spec]

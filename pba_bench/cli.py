@@ -76,6 +76,8 @@ def task(cfg: DictConfig) -> dict:
     from tqdm import tqdm
 
     hc = HydraConfig.get()
+    if cfg.batch_spec:
+        return _run_packed(cfg.batch_spec)
     run_dir = Path(hc.runtime.output_dir)
     show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
     try:
@@ -96,6 +98,24 @@ def task(cfg: DictConfig) -> dict:
 def _exit_with_error(message: str) -> None:
     print(f"pba-bench: error: {message}", file=sys.stderr)
     sys.exit(2)
+
+
+def _run_packed(spec_path: str) -> list[dict]:
+    """A packed job: train the runs its spec lists, printing ``[k/N] run: summary`` for each."""
+    from omegaconf import OmegaConf
+
+    spec = OmegaConf.load(spec_path)
+    members = [(OmegaConf.create(OmegaConf.to_container(m.config)), Path(m.run_dir), list(m.overrides))
+               for m in spec.members]
+
+    def announce(i: int, summary: dict) -> None:
+        m = spec.members[i]
+        print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary)}", flush=True)
+
+    try:
+        return runner.run_batch(members, announce)
+    except config_mod.ConfigError as exc:
+        _exit_with_error(str(exc))
 
 
 def one_line_error(exc: BaseException) -> str:

@@ -5,6 +5,15 @@ from __future__ import annotations
 import numpy as np
 
 
+def _holds_from(ok: np.ndarray, window: int) -> int | None:
+    """ok[i]: the condition on the window of episodes i+1..i+window. The first episode count n from
+    which it holds to the end, or None."""
+    if ok.size == 0 or not ok[-1]:
+        return None
+    bad = np.flatnonzero(~ok)
+    return int((0 if bad.size == 0 else bad[-1] + 1) + window)
+
+
 def episodes_to_converge_by_return(env_return: np.ndarray, window: int, threshold: float) -> int | None:
     """Smallest n >= window such that every trailing-``window`` mean from episode n on is >= threshold.
 
@@ -12,13 +21,17 @@ def episodes_to_converge_by_return(env_return: np.ndarray, window: int, threshol
     """
     if len(env_return) < window:
         return None
-    trailing = np.convolve(env_return, np.ones(window) / window, mode="valid")  # index i: episodes i..i+w-1
-    ok = trailing >= threshold
-    if not ok[-1]:
+    trailing = np.convolve(env_return, np.ones(window) / window, mode="valid")
+    return _holds_from(trailing >= threshold, window)
+
+
+def episodes_to_converge_by_successes(reached: np.ndarray, window: int, min_successes: int) -> int | None:
+    """Smallest n >= window such that every trailing window from episode n on holds at least
+    ``min_successes`` goal-reaching episodes (counted exactly, in integers). None if never."""
+    if len(reached) < window:
         return None
-    bad = np.flatnonzero(~ok)
-    first_good = 0 if bad.size == 0 else bad[-1] + 1
-    return int(first_good + window)
+    counts = np.convolve(np.asarray(reached, np.int64), np.ones(window, np.int64), mode="valid")
+    return _holds_from(counts >= min_successes, window)
 
 
 def summarize(curve: dict[str, np.ndarray], episodes_to_converge: int | None) -> dict:

@@ -12,10 +12,10 @@ from omegaconf import DictConfig, OmegaConf
 from pba_bench import config as config_mod
 from pba_bench import exact, files, metrics, shaping
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers import ac_tabular, soft_q
+from pba_bench.trainers import ac_nn, ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
 
-TRAINERS = {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}
+TRAINERS = {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train, "ac_nn": ac_nn.train}
 
 
 def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
@@ -25,7 +25,15 @@ def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
 
 
 def convergence(env, result: RunResult) -> tuple[dict, int | None]:
-    """The env's convergence rule: extra summary fields and ``episodes_to_converge`` (None if never)."""
+    """The env's convergence rule: extra summary fields and ``episodes_to_converge`` (None if never).
+
+    Gridworld: the trailing mean return stays >= converge_fraction * J*. Mountain car: the goal is
+    reached in >= converge_min_successes of every trailing converge_window episodes to the end.
+    """
+    if env.name == "mountain_car":
+        n = metrics.episodes_to_converge_by_successes(result.curve["reached_goal"], env.converge_window,
+                                                      env.converge_min_successes)
+        return {}, n
     j_star = optimal_return(env)
     if j_star is None:
         return {"j_star": None, "converge_threshold": None}, None
@@ -34,38 +42,94 @@ def convergence(env, result: RunResult) -> tuple[dict, int | None]:
     return {"j_star": j_star, "converge_threshold": threshold}, n
 
 
-def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
-    """Validate ``cfg``, run its task, and write the run directory; returns the summary written.
-
-    ``summary.json`` is removed first and written last, so a crash never leaves a stale one.
-    """
-    config_mod.validate(cfg)
-    env, scheme, algo = config_mod.to_objects(cfg)
+def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
+    """Make ``run_dir`` ready: no stale summary (which would mark a half-rewritten run complete),
+    no stale temp files, the resolved config written."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
     files.remove_stale_temporaries(run_dir)
     files.write_atomic(run_dir / files.CONFIG, OmegaConf.to_yaml(cfg, resolve=True))
-    tic = time.perf_counter()
-    if cfg.task == "train":
-        summary = _train(cfg, env, scheme, algo, run_dir, on_progress)
-    elif cfg.task == "soft_q_equivalence":
-        summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
-                                                          cfg.scheme.terminal_potential)}
-    else:
-        summary = {"task": cfg.task, **exact_analysis(env)}
-    wall = time.perf_counter() - tic
-    steps = summary.get("env_steps")
-    summary["timing"] = {"wall_s": wall, "steps_per_s": steps / wall if steps and wall > 0 else None}
+    return run_dir
+
+
+def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
+    """Write the curve, then the summary (last: it marks the run complete)."""
+    files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
+    extra, n_conv = convergence(env, result)
+    summary = {"status": result.status, **metrics.summarize(result.curve, n_conv), **extra,
+               "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
+                          **(extra_timing or {})}}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
 
 
-def _train(cfg, env, scheme, algo, run_dir: Path, on_progress) -> dict:
-    result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
-    files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
-    extra, n_conv = convergence(env, result)
-    return {"status": result.status, **metrics.summarize(result.curve, n_conv), **extra}
+def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
+    """Validate ``cfg``, run its task, and write the run directory; returns the summary written."""
+    config_mod.validate(cfg)
+    env, scheme, algo = config_mod.to_objects(cfg)
+    run_dir = _prepare(cfg, run_dir)
+    tic = time.perf_counter()
+    if cfg.task == "train":
+        result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
+        return _finish(run_dir, env, result, time.perf_counter() - tic)
+    if cfg.task == "soft_q_equivalence":
+        summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
+                                                          cfg.scheme.terminal_potential)}
+    else:
+        summary = {"task": cfg.task, **exact_analysis(env)}
+    summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
+    files.write_json(run_dir / files.SUMMARY, summary)
+    return summary
+
+
+def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
+              announce: Callable[[int, dict], None] | None = None) -> list[dict]:
+    """Train packed runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
+
+    Each member is (resolved config, run directory, its overrides). ac_nn members train in
+    lockstep in one ``train_batch`` (the packer grouped them so that only seeds, schemes and
+    learning rates differ); the others run one after another. Each directory also gets the
+    ``.hydra/`` record a solo run would have (``config.yaml``, ``overrides.yaml``).
+    """
+    for cfg, _, _ in members:
+        config_mod.validate(cfg)
+    objects = [config_mod.to_objects(cfg) for cfg, _, _ in members]
+    dirs = []
+    for cfg, run_dir, overrides in members:
+        run_dir = _prepare(cfg, run_dir)
+        (run_dir / ".hydra").mkdir(exist_ok=True)
+        files.write_atomic(run_dir / ".hydra" / "config.yaml", OmegaConf.to_yaml(cfg))
+        files.write_atomic(run_dir / ".hydra" / "overrides.yaml", OmegaConf.to_yaml(OmegaConf.create(list(overrides))))
+        dirs.append(run_dir)
+    summaries = []
+    if objects[0][2].name in ("ac_nn",):
+        env = objects[0][0]
+        episodes = int(members[0][0].episodes)
+        tenth = max(1, episodes // 10)
+        tic = time.perf_counter()
+
+        def progress(done: int) -> None:  # a batch runs for minutes: say how far its slowest run is
+            if done % tenth == 0 and done < episodes:
+                print(f"  batch of {len(members)} runs: {done}/{episodes} episodes done by every run "
+                      f"({time.perf_counter() - tic:.0f}s)", flush=True)
+
+        results = ac_nn.train_batch(env, [ac_nn.Member(s, a, int(cfg.seed)) for (cfg, _, _), (_, s, a)
+                                          in zip(members, objects)], episodes, progress)
+        wall = time.perf_counter() - tic
+        for i, (run_dir, result) in enumerate(zip(dirs, results)):
+            summaries.append(_finish(run_dir, env, result, wall, {"batch_size": len(members)}))
+            if announce:
+                announce(i, summaries[-1])
+        return summaries
+    for i, ((cfg, _, _), run_dir) in enumerate(zip(members, dirs)):
+        env, scheme, algo = objects[i]
+        tic = time.perf_counter()
+        result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes))
+        summaries.append(_finish(run_dir, env, result, time.perf_counter() - tic))
+        if announce:
+            announce(i, summaries[-1])
+    return summaries
 
 
 def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
@@ -109,7 +173,8 @@ def one_line(summary: dict) -> str:
                 f"  expected visits {summary['expected_visits']}\n"
                 f"  expected episode length = {summary['expected_episode_length']:.6f}")
     conv = summary["episodes_to_converge"]
-    return (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
+    status = "" if summary["status"] == "ok" else f"[{summary['status'].upper()}] "
+    return status + (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
             f"success(last 50)={summary['success_rate_last_50']:.0%}  "
             f"converged={'at episode ' + str(conv) if conv else 'no'}  "
             f"{summary['env_steps']} steps in {summary['timing']['wall_s']:.2f}s")

@@ -39,11 +39,15 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
     ``phi_prev_sa`` are action potentials phi(s,a), phi(s',a'), phi(s_-1,a_-1) (0 at an episode's
     first step). Only the terms the scheme uses are read. If ``terminated``, phi(s'), phi(s',a')
     and V(s') are taken as 0, whatever was passed.
+
+    ``scheme`` is one code; every other argument may be a scalar (the compiled tabular loops), or
+    a numpy array or torch tensor over agents (the batched trainer); ``terminated`` is then a
+    boolean array, or a 0/1 float tensor for torch (which will not subtract a bool tensor).
     """
-    if terminated:
-        phi_next = 0.0
-        phi_next_sa = 0.0
-        v_next = 0.0
+    alive = 1.0 - terminated  # multiply rather than branch, so arrays of agents work too
+    phi_next = phi_next * alive
+    phi_next_sa = phi_next_sa * alive
+    v_next = v_next * alive
     if scheme == PBRS:
         f = gamma * phi_next - phi_s
     elif scheme == AHEAD:
@@ -56,6 +60,18 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
     delta = shaped + gamma * v_next - v_s
     target = delta + phi_sa if scheme == AHEAD else delta
     return shaped, delta, target
+
+
+def mountain_car_potentials(position, velocity, action, terminated):
+    """The paper's mountain-car potentials (Sec. V-B), 0 at terminal states, elementwise over agents.
+
+    phi_PBRS(s) = p + 2 (so that it is positive); phi_PBA(s, a) = 1 if a*v > 0 (push along the
+    velocity: build momentum) else 0. ``action`` is the unclipped sample. Returns (phi_s, phi_sa).
+    """
+    alive = ~np.asarray(terminated, dtype=bool)
+    phi_s = np.where(alive, np.asarray(position, np.float64) + 2.0, 0.0)
+    phi_sa = np.where(alive & (np.asarray(action, np.float64) * velocity > 0), 1.0, 0.0)
+    return phi_s, phi_sa
 
 
 def puddle_jump_potentials(u0: float, u1: float, advice_high: float) -> tuple[np.ndarray, np.ndarray]:

@@ -13,7 +13,11 @@ from omegaconf import DictConfig, OmegaConf
 from pba_bench import files
 
 # Keys that name or present a run but never change what it computes.
-NON_RESULT_KEYS = ("name", "progress", "resume")
+NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec")
+# Keys in which the members of one batched ac_nn job may differ: each agent has its own.
+BATCHABLE_KEYS = ("seed", "scheme.name", "algo.lr_actor", "algo.lr_critic")
+# Algorithms whose packed members train in lockstep; the others run one after another.
+LOCKSTEP_ALGOS = ("ac_nn",)
 
 
 class SweepMismatchError(ValueError):
@@ -65,3 +69,17 @@ def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
             f"{run_dir} holds a complete run made with a different config ({shown}); choose a new "
             f"name=... for this sweep, or pass resume=false to retrain it in place")
     return True
+
+
+def batch_key(cfg: DictConfig) -> str | None:
+    """Jobs with equal keys may share one packed job; None: never packed (experiments).
+
+    Lockstep (ac_nn) members must agree on everything but ``BATCHABLE_KEYS``; members of other
+    algorithms run one after another, so any training runs of them can share a job.
+    """
+    if cfg.task != "train":
+        return None
+    if cfg.algo.name not in LOCKSTEP_ALGOS:
+        return f"sequential:{cfg.algo.name}"
+    flat = _flatten(result_config(cfg))
+    return repr(sorted((k, v) for k, v in flat.items() if k not in BATCHABLE_KEYS))

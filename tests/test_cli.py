@@ -88,6 +88,12 @@ def test_multirun_of_four(tmp_path):
     (["algo=soft_q", "scheme=pbrs", "algo.q_init=warm"], "algo.q_init=warm"),
     (["scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
     (["experiment=exact", "env.p_jump=0"], "env.p_jump=0"),
+    (["env=mountain_car"], "algo=ac_tabular"),
+    (["algo=ac_nn"], "algo=ac_nn"),
+    (["env=mountain_car", "algo=ac_nn", "env.action_cost=-1"], "env.action_cost=-1"),
+    (["env=mountain_car", "algo=ac_nn", "algo.hidden=[64,0]"], "algo.hidden=[64, 0]"),
+    (["env=mountain_car", "algo=ac_nn", "algo.dtype=float16"], "algo.dtype=float16"),
+    (["batch_size=0"], "batch_size=0"),
 ])
 def test_bad_input_is_one_line_before_training(tmp_path, args, key):
     flags = [a for a in args if a.startswith("-")]
@@ -151,3 +157,13 @@ def test_experiment_exact_prints_the_memoryless_optimum(tmp_path):
     assert "expected episode length = 21.000000" in proc.stdout
     s = json.loads((tmp_path / "ex/summary.json").read_text())
     assert s["deterministic"] and s["certified_optimal"] and s["policy_at_aliased_observation"]["up"] == 1.0
+
+
+def test_mountain_car_single_run(tmp_path):
+    cli(tmp_path, "env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=40", "hydra.run.dir=mc")
+    curve = pd.read_csv(tmp_path / "mc/curve.csv")
+    assert list(curve.columns) == ["episode", "env_return", "shaped_return", "length", "reached_goal",
+                                   "max_position", "mean_abs_action"]
+    assert curve.length.tolist() == [40, 40]
+    s = json.loads((tmp_path / "mc/summary.json").read_text())
+    assert s["status"] == "ok" and s["episodes"] == 2 and s["converged"] is False

@@ -100,3 +100,18 @@ def test_slurm_launcher_config_composes(tmp_path):
                           capture_output=True, text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "SlurmLauncher" in proc.stdout and "cpus_per_task: 1" in proc.stdout
+
+
+def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_path):
+    tiny = ["env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=30"]
+    proc = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "name=mc")
+    specs = list((tmp_path / "outputs/sweeps/mc/.batches").glob("*.yaml"))
+    assert len(specs) == 1 and "Launching 1 jobs" in proc.stdout + proc.stderr
+    assert len(re.findall(r"^\[\d/4\] ", proc.stdout, flags=re.M)) == 4
+    packed = tmp_path / "outputs/sweeps/mc/algo=ac_nn,env.max_episode_steps=30,env=mountain_car,episodes=2,scheme=back,seed=1"
+    assert (packed / ".hydra/overrides.yaml").is_file()
+    subprocess.run([*CLI, *tiny, "scheme=back", "seed=1", "hydra.run.dir=solo"], cwd=tmp_path, check=True,
+                   capture_output=True)
+    assert (packed / "curve.csv").read_bytes() == (tmp_path / "solo/curve.csv").read_bytes()
+    unpacked = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "batch_size=1", "name=mc1")
+    assert "Launching 4 jobs" in unpacked.stdout + unpacked.stderr

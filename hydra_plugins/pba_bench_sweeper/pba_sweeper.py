@@ -22,7 +22,7 @@ from hydra.plugins.sweeper import Sweeper
 from hydra.types import HydraContext, TaskFunction
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from pba_bench import cli, config, sweep
+from pba_bench import cli, config, files, sweep
 
 
 @dataclass
@@ -61,7 +61,7 @@ class PbaSweeper(Sweeper):
         params = [f"{k}={v}" for k, v in self.params.items()]
         overrides = parser.parse_overrides(params + list(arguments))
         all_jobs = BasicSweeper.split_arguments(overrides, None)[0]
-        jobs = []
+        pending = []  # (overrides, composed task config, run directory)
         for job in all_jobs:
             cfg = self.hydra_context.config_loader.load_sweep_config(self.config, list(job))
             run_dir = Path(cfg.hydra.sweep.dir) / str(cfg.hydra.sweep.subdir)
@@ -69,15 +69,16 @@ class PbaSweeper(Sweeper):
                 del cfg["hydra"]
             config.validate(cfg)
             if not (cfg.resume and sweep.is_complete(run_dir, cfg)):
-                jobs.append(job)
-        skipped = len(all_jobs) - len(jobs)
+                pending.append((list(job), cfg, run_dir.resolve()))
+        skipped = len(all_jobs) - len(pending)
         if skipped:
             print(f"pba-bench: {skipped} of {len(all_jobs)} runs already complete, skipped; "
-                  f"launching {len(jobs)}", flush=True)
-        os.environ[cli.SWEEP_SIZE_ENV] = str(len(jobs))
+                  f"launching {len(pending)}", flush=True)
         sweep_dir = Path(self.config.hydra.sweep.dir)
         sweep_dir.mkdir(parents=True, exist_ok=True)
         OmegaConf.save(self.config, sweep_dir / "multirun.yaml")
+        jobs = self._pack(pending, sweep_dir.resolve() / ".batches")
+        os.environ[cli.SWEEP_SIZE_ENV] = str(len(jobs))
         batch = self.max_batch_size or max(1, len(jobs))
         returns = []
         for start in range(0, len(jobs), batch):
@@ -86,3 +87,32 @@ class PbaSweeper(Sweeper):
                 _ = r.return_value  # re-raises a job's exception
             returns.append(results)
         return returns
+
+    @staticmethod
+    def _pack(pending: list, spec_dir: Path) -> list[list[str]]:
+        """The jobs to launch: each group of compatible training runs (``sweep.batch_key``), in
+        chunks of at most ``batch_size``, becomes one job whose spec file lists its runs; a
+        ``batch_size`` of 1 or an experiment launches as an ordinary job."""
+        groups: dict = {}
+        for index, (job, cfg, run_dir) in enumerate(pending, start=1):
+            key = sweep.batch_key(cfg) if cfg.batch_size > 1 else None
+            groups.setdefault(key if key is not None else f"solo:{index}", []).append((index, job, cfg, run_dir))
+        if spec_dir.is_dir():
+            for old in spec_dir.glob("*.yaml"):
+                old.unlink()
+        jobs = []
+        for key, members in groups.items():
+            if key.startswith("solo:"):
+                jobs.append(members[0][1])
+                continue
+            size = members[0][2].batch_size
+            for start in range(0, len(members), size):
+                chunk = members[start:start + size]
+                spec_dir.mkdir(parents=True, exist_ok=True)
+                name = f"{len(jobs):04d}"
+                spec = {"total": len(pending), "members": [
+                    {"index": i, "run_dir": str(d), "overrides": j, "config": OmegaConf.to_container(c, resolve=True)}
+                    for i, j, c, d in chunk]}
+                files.write_atomic(spec_dir / f"{name}.yaml", OmegaConf.to_yaml(OmegaConf.create(spec)))
+                jobs.append([*chunk[0][1], f"batch_spec={spec_dir / name}.yaml", f"hydra.sweep.subdir=.batches/{name}"])
+        return jobs
