@@ -30,7 +30,7 @@ from pba_bench import shaping
 from pba_bench.config import AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult
-from pba_bench.trainers.tabular_policy import sample_action, softmax_row
+from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
 
@@ -39,7 +39,7 @@ CHUNKS = 100  # progress granularity: the compiled loop returns to Python this o
 def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, probs):
     """theta[o] += lr_actor*target*(onehot(a) - probs);  V[o] += lr_critic*delta.
 
-    ``probs`` must hold pi(.|o) under the current theta (softmax_row just before).
+    ``probs`` must hold pi(.|o) under the current theta (boltzmann_row just before).
     """
     step = lr_actor * target
     for b in range(theta.shape[1]):
@@ -56,7 +56,7 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
     for ep in range(first, first + count):
         s = pj.START_STATE
         o = obs_of[s]
-        softmax_row(theta, o, probs)
+        boltzmann_row(theta, o, 1.0, probs)
         a = sample_action(probs, rng.random())
         phi_prev = 0.0
         ret = 0.0
@@ -69,19 +69,19 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
             o2 = obs_of[s2]
             a2 = 0
             if scheme == shaping.AHEAD and not terminated:
-                softmax_row(theta, o2, probs)
+                boltzmann_row(theta, o2, 1.0, probs)
                 a2 = sample_action(probs, rng.random())
             shaped, delta, tgt = shaping.shaped_td(
                 scheme, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
                 phi_prev, V[o], V[o2])
-            softmax_row(theta, o, probs)
+            boltzmann_row(theta, o, 1.0, probs)
             actor_critic_update(theta, V, o, a, tgt, delta, lr_actor, lr_critic, probs)
             ret += r
             shaped_ret += shaped
             if terminated or truncated:
                 break
             if scheme != shaping.AHEAD:
-                softmax_row(theta, o2, probs)
+                boltzmann_row(theta, o2, 1.0, probs)
                 a2 = sample_action(probs, rng.random())
             phi_prev = phi_sa[s, a]
             s, o, a = s2, o2, a2
@@ -137,7 +137,7 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
     phi_s, phi_sa = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
     code = shaping.scheme_id(scheme)
     gamma = algo.gamma
-    policy = softmax_row.py_func
+    boltzmann = boltzmann_row.py_func
     sample = sample_action.py_func
     update = actor_critic_update.py_func
     rule = shaping.shaped_td.py_func
@@ -145,7 +145,7 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
     for ep in range(episodes):
         o, info = gym_env.reset()
         s = pj.state_index(*info["state"])
-        policy(theta, o, probs)
+        boltzmann(theta, o, 1.0, probs)
         a = sample(probs, rng.random())
         phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
         while True:
@@ -154,18 +154,18 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
             t += 1
             a2 = 0
             if code == shaping.AHEAD and not terminated:
-                policy(theta, o2, probs)
+                boltzmann(theta, o2, 1.0, probs)
                 a2 = sample(probs, rng.random())
             shaped, delta, tgt = rule(code, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a],
                                       phi_sa[s2, a2], phi_prev, V[o], V[o2])
-            policy(theta, o, probs)
+            boltzmann(theta, o, 1.0, probs)
             update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs)
             ret += r
             shaped_ret += shaped
             if terminated or truncated:
                 break
             if code != shaping.AHEAD:
-                policy(theta, o2, probs)
+                boltzmann(theta, o2, 1.0, probs)
                 a2 = sample(probs, rng.random())
             phi_prev = phi_sa[s, a]
             s, o, a = s2, o2, a2

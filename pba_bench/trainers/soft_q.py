@@ -11,7 +11,6 @@ shares the gridworld's ``transition`` and the tabular policy helpers with the ac
 
 from __future__ import annotations
 
-import math
 from collections.abc import Callable
 from dataclasses import replace
 
@@ -22,26 +21,9 @@ from pba_bench import shaping
 from pba_bench.config import PuddleJumpConfig, SoftQConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult
-from pba_bench.trainers.tabular_policy import sample_action
+from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100
-
-
-@numba.njit(cache=True)
-def boltzmann_row(Q, o, alpha, probs):
-    """probs[:] = exp((Q[o] - V)/alpha); returns the soft value V = alpha*log sum exp(Q[o]/alpha)."""
-    n = Q.shape[1]
-    m = Q[o, 0]
-    for b in range(1, n):
-        if Q[o, b] > m:
-            m = Q[o, b]
-    z = 0.0
-    for b in range(n):
-        probs[b] = math.exp((Q[o, b] - m) / alpha)
-        z += probs[b]
-    for b in range(n):
-        probs[b] /= z
-    return m + alpha * math.log(z)
 
 
 @numba.njit(cache=True)

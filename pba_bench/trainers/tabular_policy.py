@@ -12,19 +12,22 @@ import numba
 
 
 @numba.njit(cache=True)
-def softmax_row(theta, o, probs):
-    """probs[:] = softmax(theta[o]) with the max subtracted; ``math.exp`` so both loops agree bitwise."""
-    n = theta.shape[1]
-    m = theta[o, 0]
+def boltzmann_row(table, o, temperature, probs):
+    """probs[:] = softmax(table[o] / temperature) (max subtracted); returns the soft value
+    temperature * log sum_a exp(table[o, a] / temperature). With temperature 1 this is the
+    actor's softmax policy (x / 1.0 == x, so no bit changes)."""
+    n = table.shape[1]
+    m = table[o, 0]
     for b in range(1, n):
-        if theta[o, b] > m:
-            m = theta[o, b]
+        if table[o, b] > m:
+            m = table[o, b]
     z = 0.0
     for b in range(n):
-        probs[b] = math.exp(theta[o, b] - m)
+        probs[b] = math.exp((table[o, b] - m) / temperature)
         z += probs[b]
     for b in range(n):
         probs[b] /= z
+    return m + temperature * math.log(z)
 
 
 @numba.njit(cache=True)
