@@ -4,7 +4,9 @@
     python scripts/bench.py --quick    # fewer steps, for a smoke check
 
 Rows: tabular AC-PBA compiled vs its plain Python reference loop (same config, same seed);
-compiled soft-Q, against the same plain loop.
+compiled soft-Q, against the same plain loop; batched neural AC-PBA on mountain car at N agents
+(agent-steps/s) vs the plain single-agent gymnasium loop and vs Stable-Baselines3's A2C on the
+same env (``pip install -e ".[bench]"``; the row is skipped without it).
 """
 
 from __future__ import annotations
@@ -15,8 +17,8 @@ import time
 
 import numpy as np
 
-from pba_bench.config import AcTabularConfig, PuddleJumpConfig, SoftQConfig
-from pba_bench.trainers import ac_tabular, soft_q
+from pba_bench.config import AcNNConfig, AcTabularConfig, MountainCarConfig, PuddleJumpConfig, SoftQConfig
+from pba_bench.trainers import ac_nn, ac_tabular, soft_q
 
 
 def steps_per_second(fn, *args) -> tuple[float, int]:
@@ -42,13 +44,46 @@ def bench_tabular(quick: bool) -> list[tuple[str, float, str, float]]:
     return rows
 
 
+def sb3_a2c_steps_per_second(steps: int) -> float | None:
+    try:
+        from stable_baselines3 import A2C
+    except ImportError:
+        return None
+    import gymnasium as gym
+
+    model = A2C("MlpPolicy", gym.make("MountainCarContinuous-v0"), device="cpu", seed=0)
+    model.learn(200)  # warm-up
+    tic = time.perf_counter()
+    model.learn(total_timesteps=steps)
+    return steps / (time.perf_counter() - tic)
+
+
+def bench_mountain_car(quick: bool) -> list[tuple[str, float, str, float]]:
+    env, algo = MountainCarConfig(), AcNNConfig()
+    ac_nn.train(env, "back", algo, 0, 1)  # compile the Adam kernel, warm torch up
+    plain, _ = steps_per_second(ac_nn.train_reference, env, "back", algo, 0, 1)
+    sb3 = sb3_a2c_steps_per_second(1000 if quick else 3000)
+    rows = [("mountain car, plain single-agent loop", plain, "-", 1.0)]
+    if sb3 is not None:
+        rows.append(("mountain car, SB3 A2C (n_steps=5)", sb3, "plain single-agent loop", sb3 / plain))
+    for n in (1, 10) if quick else (1, 10, 40, 100):
+        members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
+        tic = time.perf_counter()
+        results = ac_nn.train_batch(env, members, 1)
+        sps = sum(r.env_steps for r in results) / (time.perf_counter() - tic)
+        rows.append((f"mountain car, batched N={n}", sps, "plain single-agent loop", sps / plain))
+        if sb3 is not None:
+            rows.append((f"mountain car, batched N={n}", sps, "SB3 A2C", sps / sb3))
+    return rows
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("--quick", action="store_true", help="fewer steps, for a smoke check")
     args = parser.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()} "
           f"numpy {np.__version__}")
-    rows = bench_tabular(args.quick)
+    rows = bench_tabular(args.quick) + bench_mountain_car(args.quick)
     width = max(len(r[0]) for r in rows)
     print(f"{'trainer':<{width}}  {'env steps/s':>12}  ratio vs baseline")
     for name, sps, baseline, ratio in rows:

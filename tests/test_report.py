@@ -127,3 +127,15 @@ def test_report_cli_on_bad_input_is_clear(tmp_path):
     ok = subprocess.run([*cmd, str(tmp_path)], capture_output=True, text=True)
     assert ok.returncode == 0 and "unreadable" in ok.stderr and "Traceback" not in ok.stderr
     assert (tmp_path / "convergence_table.md").is_file()
+
+
+def test_seed_filter_and_gzip_packed_curves(two_schemes):
+    import gzip
+
+    for curve in two_schemes.rglob("curve.csv"):
+        curve.with_name("curve.csv.gz").write_bytes(gzip.compress(curve.read_bytes(), mtime=0))
+        curve.unlink()
+    out = report([two_schemes], two_schemes / "first2", seeds=(0, 1))
+    assert out["runs"] == 4 and not out["problems"]
+    table = pd.read_csv(two_schemes / "first2/convergence_table.csv").set_index("scheme.name")
+    assert table.loc["back", "mean_return_first_100"] == pytest.approx(45.0)  # seeds 0, 1: 40, 50

@@ -23,7 +23,7 @@ def _title(env: str, runs: pd.DataFrame, keys: list[str]) -> str:
     return f"{env}: " + ", ".join(fixed) + f" ({len(runs)} runs)"
 
 
-def report(dirs: list[Path], out_dir: Path) -> dict:
+def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None) -> dict:
     """Write the report of every complete training run under ``dirs`` into ``out_dir``.
 
     Groups are the resolved keys that vary across one env's runs, except the seed; several envs are
@@ -32,7 +32,7 @@ def report(dirs: list[Path], out_dir: Path) -> dict:
     """
     out_dir = Path(out_dir)
     out_dir.mkdir(parents=True, exist_ok=True)
-    col = collect([Path(d) for d in dirs])
+    col = collect([Path(d) for d in dirs], seeds)
     written = []
 
     def save(name: str, text: str) -> None:

@@ -14,9 +14,16 @@ def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="pba-bench-report", description=__doc__.splitlines()[0])
     parser.add_argument("dirs", nargs="+", type=Path, help="folders of runs (searched recursively)")
     parser.add_argument("--out", type=Path, help="where to write the report (default: the first folder)")
+    parser.add_argument("--seeds", metavar="A-B", help="only runs with A <= seed <= B (e.g. 0-9)")
     args = parser.parse_args(argv)
+    seeds = None
+    if args.seeds:
+        lo, sep, hi = args.seeds.partition("-")
+        if not (sep and lo.isdigit() and hi.isdigit() and int(lo) <= int(hi)):
+            parser.error(f"--seeds={args.seeds} is not allowed: a range A-B of integers with A <= B")
+        seeds = (int(lo), int(hi))
     try:
-        out = report(args.dirs, args.out or args.dirs[0])
+        out = report(args.dirs, args.out or args.dirs[0], seeds)
     except NoRunsError as exc:
         print(f"pba-bench-report: error: {exc}", file=sys.stderr)
         sys.exit(2)

@@ -47,11 +47,18 @@ def _flat(d: dict, prefix: str = "") -> dict:
     return out
 
 
-def collect(dirs: list[Path]) -> Collection:
+def read_curve(run_dir: Path) -> pd.DataFrame:
+    """A run's curve: ``curve.csv``, or ``curve.csv.gz`` where a results folder was packed to save space."""
+    plain = Path(run_dir) / files.CURVE
+    return pd.read_csv(plain if plain.is_file() else plain.with_name(files.CURVE + ".gz"))
+
+
+def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collection:
     """Every complete training run (a folder with ``summary.json`` and ``config.yaml``) under ``dirs``.
 
     Unreadable files are skipped and named in ``problems``; a run whose ``curve.csv`` is corrupt
-    keeps its summary row but has no curve. Raises ``NoRunsError`` if nothing is left.
+    keeps its summary row but has no curve. ``seeds=(lo, hi)`` keeps only runs with lo <= seed <= hi.
+    Raises ``NoRunsError`` if nothing is left.
     """
     rows, curves, problems = [], {}, []
     for top in dirs:
@@ -69,10 +76,12 @@ def collect(dirs: list[Path]) -> Collection:
                 continue
             if config.get("task", "train") != "train":
                 continue
+            if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
+                continue
             key = str(run_dir)
             row = {"run": key, **_flat(config), **_flat(summary)}
             try:
-                curve = pd.read_csv(run_dir / files.CURVE)
+                curve = read_curve(run_dir)
                 if "env_return" not in curve or len(curve) != summary.get("episodes") or \
                         not np.isfinite(curve["env_return"].to_numpy(float)).all():
                     raise ValueError("wrong columns or length")

@@ -1,0 +1,80 @@
+"""Write OUT/MANIFEST for a results folder and pack it for committing.
+
+Records the command, git commit, package versions, machine and wall time, and the SHA-256 of
+every kept curve.csv (of its uncompressed bytes). Kept curves are gzipped (fixed mtime, so the
+bytes are reproducible: ``pba-bench-report`` and ``pba-bench-rerun`` read either form); curves of
+the other sweeps, and the sweeps' packing specs in ``.batches/*.yaml``, are removed: the
+summaries, configs and ``.hydra/`` records stay.
+"""
+
+from __future__ import annotations
+
+import argparse
+import gzip
+import hashlib
+import importlib.metadata as md
+import os
+import platform
+import subprocess
+from pathlib import Path
+
+PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf", "numba", "scipy",
+            "pandas", "matplotlib", "stable-baselines3")
+
+
+def cpu_model() -> str:
+    try:
+        for line in Path("/proc/cpuinfo").read_text().splitlines():
+            if line.startswith("model name"):
+                return line.split(":", 1)[1].strip()
+    except OSError:
+        pass
+    return platform.processor() or "unknown"
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("out", type=Path)
+    parser.add_argument("--wall-s", type=int, required=True)
+    parser.add_argument("--command", required=True)
+    parser.add_argument("--keep-curves", nargs="*", default=None,
+                        help="sweep folders whose curve.csv are kept (default: all)")
+    args = parser.parse_args()
+    out = args.out
+    commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
+                           text=True).stdout.strip()
+    versions = []
+    for name in PACKAGES:
+        try:
+            versions.append(f"  {name}: {md.version(name)}")
+        except md.PackageNotFoundError:
+            versions.append(f"  {name}: not installed")
+    curves = []
+    for curve in sorted(out.rglob("curve.csv")):
+        rel = curve.relative_to(out)
+        keep = args.keep_curves is None or rel.parts[0] in args.keep_curves
+        if keep:
+            data = curve.read_bytes()
+            curves.append(f"  {rel}: {hashlib.sha256(data).hexdigest()}")
+            with open(curve.with_name("curve.csv.gz"), "wb") as f:
+                f.write(gzip.compress(data, mtime=0))
+        curve.unlink()
+    for spec in out.rglob(".batches/*.yaml"):
+        spec.unlink()
+    lines = [
+        f"command: {args.command}",
+        f"git_commit: {commit}{' (with uncommitted changes)' if dirty else ''}",
+        f"wall_time_s: {args.wall_s}",
+        f"machine: {platform.machine()}, {cpu_model()}, {os.cpu_count()} cores, "
+        f"{os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.0f} GiB, {platform.platform()}",
+        f"python: {platform.python_version()}",
+        "packages:", *versions,
+        "curves (sha256 of each uncompressed curve.csv, stored as curve.csv.gz):", *curves,
+    ]
+    (out / "MANIFEST").write_text("\n".join(lines) + "\n")
+    print(f"{out / 'MANIFEST'}: {len(curves)} curves recorded")
+
+
+if __name__ == "__main__":
+    main()
