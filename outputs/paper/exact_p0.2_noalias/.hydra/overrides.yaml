@@ -1,0 +1,2 @@
+- experiment=exact
+- env.alias=false

@@ -1,0 +1,4 @@
+- scheme=pbrs
+- seed=30
+- env.alias=True
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0004.yaml

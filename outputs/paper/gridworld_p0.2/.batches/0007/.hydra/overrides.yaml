@@ -1,0 +1,4 @@
+- scheme=ahead
+- seed=40
+- env.alias=True
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0007.yaml

@@ -1,0 +1,4 @@
+- scheme=back
+- seed=10
+- env.alias=True
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0008.yaml

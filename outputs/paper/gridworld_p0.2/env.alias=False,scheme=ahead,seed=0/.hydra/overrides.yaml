@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=0
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=1
+- env.alias=False

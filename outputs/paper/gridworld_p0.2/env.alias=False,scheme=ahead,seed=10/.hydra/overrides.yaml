@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=10
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=11
+- env.alias=False

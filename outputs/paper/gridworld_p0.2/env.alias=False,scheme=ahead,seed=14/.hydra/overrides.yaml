@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=14
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=15
+- env.alias=False

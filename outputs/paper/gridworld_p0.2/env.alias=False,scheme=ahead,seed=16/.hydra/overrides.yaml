@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=16
+- env.alias=False

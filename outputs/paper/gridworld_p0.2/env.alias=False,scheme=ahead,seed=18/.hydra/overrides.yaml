@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=18
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=19
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=2
+- env.alias=False

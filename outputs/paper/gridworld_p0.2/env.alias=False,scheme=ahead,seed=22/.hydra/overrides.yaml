@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=22
+- env.alias=False

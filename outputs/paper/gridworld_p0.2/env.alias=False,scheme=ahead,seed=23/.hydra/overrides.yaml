@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=23
+- env.alias=False

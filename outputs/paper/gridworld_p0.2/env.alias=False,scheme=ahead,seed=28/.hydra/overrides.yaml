@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=28
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=29
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=30
+- env.alias=False

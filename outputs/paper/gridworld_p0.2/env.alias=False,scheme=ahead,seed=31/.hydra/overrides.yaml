@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=31
+- env.alias=False

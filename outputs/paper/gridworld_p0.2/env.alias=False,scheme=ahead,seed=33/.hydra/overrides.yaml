@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=33
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=38
+- env.alias=False

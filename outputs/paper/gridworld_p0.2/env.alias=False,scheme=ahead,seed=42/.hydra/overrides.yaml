@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=42
+- env.alias=False

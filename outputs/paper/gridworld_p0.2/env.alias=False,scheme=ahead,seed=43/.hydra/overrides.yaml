@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=43
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=44
+- env.alias=False

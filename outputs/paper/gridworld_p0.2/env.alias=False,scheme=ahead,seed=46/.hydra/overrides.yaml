@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=46
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=47
+- env.alias=False

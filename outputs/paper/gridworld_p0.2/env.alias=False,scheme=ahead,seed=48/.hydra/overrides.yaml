@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=48
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=49
+- env.alias=False

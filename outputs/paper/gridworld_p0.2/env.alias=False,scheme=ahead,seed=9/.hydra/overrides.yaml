@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=9
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=0
+- env.alias=False

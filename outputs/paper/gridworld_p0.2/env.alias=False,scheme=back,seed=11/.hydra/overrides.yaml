@@ -1,0 +1,3 @@
+- scheme=back
+- seed=11
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=12
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=15
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=16
+- env.alias=False

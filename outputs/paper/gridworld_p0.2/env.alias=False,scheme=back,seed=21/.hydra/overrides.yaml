@@ -1,0 +1,3 @@
+- scheme=back
+- seed=21
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=22
+- env.alias=False

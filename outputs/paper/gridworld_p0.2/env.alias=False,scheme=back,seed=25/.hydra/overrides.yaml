@@ -1,0 +1,3 @@
+- scheme=back
+- seed=25
+- env.alias=False

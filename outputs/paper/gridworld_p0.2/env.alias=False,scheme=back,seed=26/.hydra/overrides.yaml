@@ -1,0 +1,3 @@
+- scheme=back
+- seed=26
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=28
+- env.alias=False

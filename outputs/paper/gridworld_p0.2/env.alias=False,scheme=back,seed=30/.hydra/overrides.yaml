@@ -1,0 +1,3 @@
+- scheme=back
+- seed=30
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=35
+- env.alias=False

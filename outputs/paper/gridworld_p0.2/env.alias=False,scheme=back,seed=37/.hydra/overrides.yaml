@@ -1,0 +1,3 @@
+- scheme=back
+- seed=37
+- env.alias=False

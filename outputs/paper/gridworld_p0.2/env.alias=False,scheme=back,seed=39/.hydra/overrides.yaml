@@ -1,0 +1,3 @@
+- scheme=back
+- seed=39
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=4
+- env.alias=False

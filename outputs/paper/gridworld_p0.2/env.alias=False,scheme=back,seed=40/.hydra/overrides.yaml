@@ -1,0 +1,3 @@
+- scheme=back
+- seed=40
+- env.alias=False

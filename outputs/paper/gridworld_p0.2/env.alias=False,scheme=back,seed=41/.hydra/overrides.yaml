@@ -1,0 +1,3 @@
+- scheme=back
+- seed=41
+- env.alias=False

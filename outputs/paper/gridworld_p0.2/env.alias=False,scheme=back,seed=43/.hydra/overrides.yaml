@@ -1,0 +1,3 @@
+- scheme=back
+- seed=43
+- env.alias=False

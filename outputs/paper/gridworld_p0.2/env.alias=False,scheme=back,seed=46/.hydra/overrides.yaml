@@ -1,0 +1,3 @@
+- scheme=back
+- seed=46
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=47
+- env.alias=False

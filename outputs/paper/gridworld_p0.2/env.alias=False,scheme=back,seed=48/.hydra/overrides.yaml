@@ -1,0 +1,3 @@
+- scheme=back
+- seed=48
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=6
+- env.alias=False

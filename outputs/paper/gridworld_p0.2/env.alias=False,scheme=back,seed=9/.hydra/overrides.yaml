@@ -1,0 +1,3 @@
+- scheme=back
+- seed=9
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=10
+- env.alias=False

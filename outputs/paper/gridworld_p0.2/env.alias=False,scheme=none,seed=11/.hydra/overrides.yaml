@@ -1,0 +1,3 @@
+- scheme=none
+- seed=11
+- env.alias=False

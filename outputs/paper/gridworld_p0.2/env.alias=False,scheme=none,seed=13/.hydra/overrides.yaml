@@ -1,0 +1,3 @@
+- scheme=none
+- seed=13
+- env.alias=False

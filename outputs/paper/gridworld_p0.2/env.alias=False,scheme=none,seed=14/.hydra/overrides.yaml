@@ -1,0 +1,3 @@
+- scheme=none
+- seed=14
+- env.alias=False

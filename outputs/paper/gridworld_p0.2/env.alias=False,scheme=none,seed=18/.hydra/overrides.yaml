@@ -1,0 +1,3 @@
+- scheme=none
+- seed=18
+- env.alias=False

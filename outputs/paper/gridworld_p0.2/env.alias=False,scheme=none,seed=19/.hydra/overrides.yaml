@@ -1,0 +1,3 @@
+- scheme=none
+- seed=19
+- env.alias=False

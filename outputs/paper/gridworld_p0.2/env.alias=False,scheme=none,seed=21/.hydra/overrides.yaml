@@ -1,0 +1,3 @@
+- scheme=none
+- seed=21
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=22
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=23
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=28
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=29
+- env.alias=False

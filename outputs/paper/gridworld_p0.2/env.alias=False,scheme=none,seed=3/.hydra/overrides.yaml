@@ -1,0 +1,3 @@
+- scheme=none
+- seed=3
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=30
+- env.alias=False

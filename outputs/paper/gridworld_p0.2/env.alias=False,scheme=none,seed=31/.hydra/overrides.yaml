@@ -1,0 +1,3 @@
+- scheme=none
+- seed=31
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=32
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=35
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=36
+- env.alias=False

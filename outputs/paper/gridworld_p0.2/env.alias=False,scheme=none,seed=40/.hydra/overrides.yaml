@@ -1,0 +1,3 @@
+- scheme=none
+- seed=40
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=42
+- env.alias=False

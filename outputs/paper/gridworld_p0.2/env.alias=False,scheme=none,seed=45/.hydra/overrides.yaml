@@ -1,0 +1,3 @@
+- scheme=none
+- seed=45
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=46
+- env.alias=False

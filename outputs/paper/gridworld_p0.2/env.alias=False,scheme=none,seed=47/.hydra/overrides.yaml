@@ -1,0 +1,3 @@
+- scheme=none
+- seed=47
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=5
+- env.alias=False

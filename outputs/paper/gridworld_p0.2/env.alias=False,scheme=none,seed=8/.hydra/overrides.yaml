@@ -1,0 +1,3 @@
+- scheme=none
+- seed=8
+- env.alias=False

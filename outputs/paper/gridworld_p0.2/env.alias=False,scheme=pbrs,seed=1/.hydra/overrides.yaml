@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=1
+- env.alias=False

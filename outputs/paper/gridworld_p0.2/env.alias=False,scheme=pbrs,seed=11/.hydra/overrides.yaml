@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=11
+- env.alias=False

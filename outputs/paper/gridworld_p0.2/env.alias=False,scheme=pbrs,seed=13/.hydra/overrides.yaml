@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=13
+- env.alias=False

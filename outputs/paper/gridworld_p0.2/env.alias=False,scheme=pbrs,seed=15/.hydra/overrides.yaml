@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=15
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=17
+- env.alias=False

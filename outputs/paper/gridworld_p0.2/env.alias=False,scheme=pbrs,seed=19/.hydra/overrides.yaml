@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=19
+- env.alias=False

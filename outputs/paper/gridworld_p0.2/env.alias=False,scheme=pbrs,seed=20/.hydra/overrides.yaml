@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=20
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=21
+- env.alias=False

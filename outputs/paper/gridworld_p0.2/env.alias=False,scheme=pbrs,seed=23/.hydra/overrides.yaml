@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=23
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=26
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=27
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=3
+- env.alias=False

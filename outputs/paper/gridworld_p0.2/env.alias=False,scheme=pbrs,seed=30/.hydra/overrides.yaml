@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=30
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=32
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=33
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=34
+- env.alias=False

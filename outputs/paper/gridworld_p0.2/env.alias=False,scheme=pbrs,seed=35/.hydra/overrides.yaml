@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=35
+- env.alias=False

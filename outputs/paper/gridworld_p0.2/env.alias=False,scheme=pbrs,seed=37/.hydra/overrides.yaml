@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=37
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=38
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=39
+- env.alias=False

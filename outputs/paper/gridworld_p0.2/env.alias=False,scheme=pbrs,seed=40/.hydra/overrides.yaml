@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=40
+- env.alias=False

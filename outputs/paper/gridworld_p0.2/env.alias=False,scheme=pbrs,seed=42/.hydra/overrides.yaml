@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=42
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=45
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=46
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=48
+- env.alias=False

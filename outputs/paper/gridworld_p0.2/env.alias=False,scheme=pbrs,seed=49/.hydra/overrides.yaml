@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=49
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=5
+- env.alias=False

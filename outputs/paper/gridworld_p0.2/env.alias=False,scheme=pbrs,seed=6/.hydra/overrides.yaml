@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=6
+- env.alias=False

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=12
+- env.alias=True

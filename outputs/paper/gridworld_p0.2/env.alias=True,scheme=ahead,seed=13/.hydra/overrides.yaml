@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=13
+- env.alias=True

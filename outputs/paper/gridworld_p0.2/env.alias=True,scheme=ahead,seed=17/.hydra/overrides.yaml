@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=17
+- env.alias=True

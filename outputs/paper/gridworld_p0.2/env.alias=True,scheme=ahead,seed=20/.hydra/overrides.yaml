@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=20
+- env.alias=True

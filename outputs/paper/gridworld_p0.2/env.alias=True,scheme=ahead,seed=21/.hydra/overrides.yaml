@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=21
+- env.alias=True

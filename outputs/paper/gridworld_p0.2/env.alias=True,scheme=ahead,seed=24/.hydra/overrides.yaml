@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=24
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=25
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=26
+- env.alias=True

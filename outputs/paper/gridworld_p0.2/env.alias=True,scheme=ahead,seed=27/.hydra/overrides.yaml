@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=27
+- env.alias=True

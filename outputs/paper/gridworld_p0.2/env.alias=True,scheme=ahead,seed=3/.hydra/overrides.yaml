@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=3
+- env.alias=True

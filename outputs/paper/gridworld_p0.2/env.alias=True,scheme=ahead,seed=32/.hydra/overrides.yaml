@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=32
+- env.alias=True

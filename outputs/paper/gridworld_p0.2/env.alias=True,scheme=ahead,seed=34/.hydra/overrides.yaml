@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=34
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=35
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=36
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=37
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=39
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=4
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=40
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=41
+- env.alias=True

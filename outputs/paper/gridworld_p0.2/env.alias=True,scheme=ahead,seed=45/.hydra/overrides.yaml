@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=45
+- env.alias=True

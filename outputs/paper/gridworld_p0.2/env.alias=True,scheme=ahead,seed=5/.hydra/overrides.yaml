@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=5
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=6
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=7
+- env.alias=True

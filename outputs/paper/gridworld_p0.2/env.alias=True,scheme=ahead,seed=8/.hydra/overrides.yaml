@@ -1,0 +1,3 @@
+- scheme=ahead
+- seed=8
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=1
+- env.alias=True

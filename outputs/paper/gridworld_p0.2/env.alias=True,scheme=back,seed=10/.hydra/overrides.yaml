@@ -1,0 +1,3 @@
+- scheme=back
+- seed=10
+- env.alias=True

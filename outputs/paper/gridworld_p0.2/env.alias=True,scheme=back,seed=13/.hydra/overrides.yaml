@@ -1,0 +1,3 @@
+- scheme=back
+- seed=13
+- env.alias=True

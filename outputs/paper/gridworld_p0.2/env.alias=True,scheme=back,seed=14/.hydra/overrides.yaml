@@ -1,0 +1,3 @@
+- scheme=back
+- seed=14
+- env.alias=True

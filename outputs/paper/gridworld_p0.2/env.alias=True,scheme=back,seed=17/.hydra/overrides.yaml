@@ -1,0 +1,3 @@
+- scheme=back
+- seed=17
+- env.alias=True

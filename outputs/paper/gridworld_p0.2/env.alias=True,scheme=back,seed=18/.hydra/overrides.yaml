@@ -1,0 +1,3 @@
+- scheme=back
+- seed=18
+- env.alias=True

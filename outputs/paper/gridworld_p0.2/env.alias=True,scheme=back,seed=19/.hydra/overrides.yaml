@@ -1,0 +1,3 @@
+- scheme=back
+- seed=19
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=2
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=20
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=23
+- env.alias=True

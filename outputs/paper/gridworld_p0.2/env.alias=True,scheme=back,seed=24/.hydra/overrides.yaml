@@ -1,0 +1,3 @@
+- scheme=back
+- seed=24
+- env.alias=True

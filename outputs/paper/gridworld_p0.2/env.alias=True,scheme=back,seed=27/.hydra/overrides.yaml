@@ -1,0 +1,3 @@
+- scheme=back
+- seed=27
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=29
+- env.alias=True

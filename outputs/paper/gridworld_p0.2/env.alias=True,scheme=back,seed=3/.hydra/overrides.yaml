@@ -1,0 +1,3 @@
+- scheme=back
+- seed=3
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=31
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=32
+- env.alias=True

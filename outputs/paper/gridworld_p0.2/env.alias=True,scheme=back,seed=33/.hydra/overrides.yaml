@@ -1,0 +1,3 @@
+- scheme=back
+- seed=33
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=34
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=36
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=38
+- env.alias=True

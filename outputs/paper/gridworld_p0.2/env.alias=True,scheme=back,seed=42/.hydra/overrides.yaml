@@ -1,0 +1,3 @@
+- scheme=back
+- seed=42
+- env.alias=True

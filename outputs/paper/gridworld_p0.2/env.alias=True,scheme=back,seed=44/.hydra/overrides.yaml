@@ -1,0 +1,3 @@
+- scheme=back
+- seed=44
+- env.alias=True

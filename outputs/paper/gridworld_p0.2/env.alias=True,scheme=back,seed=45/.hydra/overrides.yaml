@@ -1,0 +1,3 @@
+- scheme=back
+- seed=45
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=49
+- env.alias=True

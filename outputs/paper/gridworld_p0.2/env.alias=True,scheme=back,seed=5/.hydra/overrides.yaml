@@ -1,0 +1,3 @@
+- scheme=back
+- seed=5
+- env.alias=True

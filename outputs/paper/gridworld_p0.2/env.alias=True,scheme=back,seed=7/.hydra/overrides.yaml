@@ -1,0 +1,3 @@
+- scheme=back
+- seed=7
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=back
+- seed=8
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=0
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=1
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=12
+- env.alias=True

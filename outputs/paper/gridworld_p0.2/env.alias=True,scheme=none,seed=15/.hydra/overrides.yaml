@@ -1,0 +1,3 @@
+- scheme=none
+- seed=15
+- env.alias=True

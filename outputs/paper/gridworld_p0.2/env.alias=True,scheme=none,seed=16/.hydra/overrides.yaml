@@ -1,0 +1,3 @@
+- scheme=none
+- seed=16
+- env.alias=True

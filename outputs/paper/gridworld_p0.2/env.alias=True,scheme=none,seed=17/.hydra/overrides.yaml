@@ -1,0 +1,3 @@
+- scheme=none
+- seed=17
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=2
+- env.alias=True

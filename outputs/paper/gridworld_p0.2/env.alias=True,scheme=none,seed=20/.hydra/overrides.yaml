@@ -1,0 +1,3 @@
+- scheme=none
+- seed=20
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=24
+- env.alias=True

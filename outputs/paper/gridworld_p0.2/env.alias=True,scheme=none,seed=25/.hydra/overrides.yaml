@@ -1,0 +1,3 @@
+- scheme=none
+- seed=25
+- env.alias=True

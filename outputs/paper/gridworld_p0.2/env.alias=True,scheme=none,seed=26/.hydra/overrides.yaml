@@ -1,0 +1,3 @@
+- scheme=none
+- seed=26
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=27
+- env.alias=True

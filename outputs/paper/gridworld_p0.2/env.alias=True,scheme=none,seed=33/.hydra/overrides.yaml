@@ -1,0 +1,3 @@
+- scheme=none
+- seed=33
+- env.alias=True

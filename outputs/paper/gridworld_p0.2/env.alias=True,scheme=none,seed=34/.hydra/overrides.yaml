@@ -1,0 +1,3 @@
+- scheme=none
+- seed=34
+- env.alias=True

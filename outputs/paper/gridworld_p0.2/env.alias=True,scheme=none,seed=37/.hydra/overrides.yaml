@@ -1,0 +1,3 @@
+- scheme=none
+- seed=37
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=38
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=39
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=4
+- env.alias=True

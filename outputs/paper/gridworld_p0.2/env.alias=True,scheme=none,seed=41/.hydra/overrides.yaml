@@ -1,0 +1,3 @@
+- scheme=none
+- seed=41
+- env.alias=True

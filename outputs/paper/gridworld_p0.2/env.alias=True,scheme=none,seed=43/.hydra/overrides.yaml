@@ -1,0 +1,3 @@
+- scheme=none
+- seed=43
+- env.alias=True

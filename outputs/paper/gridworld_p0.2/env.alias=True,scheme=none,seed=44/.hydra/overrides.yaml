@@ -1,0 +1,3 @@
+- scheme=none
+- seed=44
+- env.alias=True

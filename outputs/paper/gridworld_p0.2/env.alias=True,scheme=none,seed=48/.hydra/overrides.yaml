@@ -1,0 +1,3 @@
+- scheme=none
+- seed=48
+- env.alias=True

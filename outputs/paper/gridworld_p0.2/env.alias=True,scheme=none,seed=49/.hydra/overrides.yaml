@@ -1,0 +1,3 @@
+- scheme=none
+- seed=49
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=none
+- seed=6
+- env.alias=True

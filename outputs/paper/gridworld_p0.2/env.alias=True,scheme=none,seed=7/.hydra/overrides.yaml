@@ -1,0 +1,3 @@
+- scheme=none
+- seed=7
+- env.alias=True

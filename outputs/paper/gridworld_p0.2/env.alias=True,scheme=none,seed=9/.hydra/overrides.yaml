@@ -1,0 +1,3 @@
+- scheme=none
+- seed=9
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=0
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=10
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=12
+- env.alias=True

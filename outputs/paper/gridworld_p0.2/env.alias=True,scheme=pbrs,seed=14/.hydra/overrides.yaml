@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=14
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=16
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=18
+- env.alias=True

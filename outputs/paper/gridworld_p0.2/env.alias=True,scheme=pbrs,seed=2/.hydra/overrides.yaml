@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=2
+- env.alias=True

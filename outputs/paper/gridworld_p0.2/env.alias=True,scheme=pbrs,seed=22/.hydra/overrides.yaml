@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=22
+- env.alias=True

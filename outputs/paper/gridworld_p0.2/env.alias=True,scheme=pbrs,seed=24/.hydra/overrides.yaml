@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=24
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=25
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=28
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=29
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=31
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=36
+- env.alias=True

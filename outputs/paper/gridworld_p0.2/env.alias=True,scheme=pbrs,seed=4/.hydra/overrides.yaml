@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=4
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=41
+- env.alias=True

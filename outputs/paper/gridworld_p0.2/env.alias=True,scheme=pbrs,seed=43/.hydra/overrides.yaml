@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=43
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=44
+- env.alias=True

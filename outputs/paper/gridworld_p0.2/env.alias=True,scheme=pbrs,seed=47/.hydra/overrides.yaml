@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=47
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=7
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=8
+- env.alias=True

@@ -1,0 +1,3 @@
+- scheme=pbrs
+- seed=9
+- env.alias=True

@@ -1,0 +1,4 @@
+- env.p_jump=0.6
+- scheme=none
+- seed=0
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0025.yaml

@@ -1,0 +1,4 @@
+- env.p_jump=0.9
+- scheme=none
+- seed=40
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0041.yaml

@@ -1,0 +1,3 @@
+- env.p_jump=0.2
+- scheme=ahead
+- seed=21

@@ -1,0 +1,3 @@
+- env.p_jump=0.3
+- scheme=ahead
+- seed=22

@@ -1,0 +1,3 @@
+- env.p_jump=0.4
+- scheme=none
+- seed=49

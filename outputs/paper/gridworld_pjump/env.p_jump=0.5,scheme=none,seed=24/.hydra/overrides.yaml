@@ -1,0 +1,3 @@
+- env.p_jump=0.5
+- scheme=none
+- seed=24

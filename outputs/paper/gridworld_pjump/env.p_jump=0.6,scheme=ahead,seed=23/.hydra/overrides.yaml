@@ -1,0 +1,3 @@
+- env.p_jump=0.6
+- scheme=ahead
+- seed=23

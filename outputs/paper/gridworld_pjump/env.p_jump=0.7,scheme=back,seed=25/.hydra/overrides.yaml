@@ -1,0 +1,3 @@
+- env.p_jump=0.7
+- scheme=back
+- seed=25

@@ -1,0 +1,3 @@
+- env.p_jump=0.8
+- scheme=ahead
+- seed=40

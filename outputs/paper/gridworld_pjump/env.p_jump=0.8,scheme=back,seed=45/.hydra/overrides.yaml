@@ -1,0 +1,3 @@
+- env.p_jump=0.8
+- scheme=back
+- seed=45

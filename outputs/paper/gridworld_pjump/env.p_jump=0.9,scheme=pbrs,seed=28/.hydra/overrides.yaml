@@ -1,0 +1,3 @@
+- env.p_jump=0.9
+- scheme=pbrs
+- seed=28

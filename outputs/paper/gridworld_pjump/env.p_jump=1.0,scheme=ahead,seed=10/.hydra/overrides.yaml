@@ -1,0 +1,3 @@
+- env.p_jump=1.0
+- scheme=ahead
+- seed=10

@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=ahead
+- seed=11
+- batch_size=60

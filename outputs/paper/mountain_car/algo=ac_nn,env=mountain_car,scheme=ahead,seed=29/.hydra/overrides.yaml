@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=ahead
+- seed=29
+- batch_size=60

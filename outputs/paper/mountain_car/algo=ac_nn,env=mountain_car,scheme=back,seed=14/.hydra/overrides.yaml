@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=back
+- seed=14
+- batch_size=60

@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=back
+- seed=19
+- batch_size=60

@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=none
+- seed=25
+- batch_size=60

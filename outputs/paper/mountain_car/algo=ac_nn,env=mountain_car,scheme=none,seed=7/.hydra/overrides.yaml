@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=none
+- seed=7
+- batch_size=60

@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=pbrs
+- seed=18
+- batch_size=60

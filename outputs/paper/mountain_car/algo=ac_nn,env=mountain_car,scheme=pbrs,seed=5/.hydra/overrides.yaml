@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=pbrs
+- seed=5
+- batch_size=60

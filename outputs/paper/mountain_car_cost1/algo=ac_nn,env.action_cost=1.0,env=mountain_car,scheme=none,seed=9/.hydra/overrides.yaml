@@ -1,0 +1,6 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=none
+- seed=9
+- env.action_cost=1.0
+- batch_size=20

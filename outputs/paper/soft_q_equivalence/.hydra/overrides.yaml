@@ -1,0 +1,1 @@
+- experiment=soft_q_equivalence

@@ -1,0 +1,2 @@
+- experiment=soft_q_equivalence
+- scheme.terminal_potential=1.0
