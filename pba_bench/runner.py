@@ -12,10 +12,17 @@ from omegaconf import DictConfig, OmegaConf
 from pba_bench import config as config_mod
 from pba_bench import exact, files, metrics, shaping
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers import ac_nn, ac_tabular, soft_q
+from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
 
-TRAINERS = {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train, "ac_nn": ac_nn.train}
+
+def trainer(algo: str):
+    """The ``train`` function of an algo (torch is imported only for the neural trainer)."""
+    if algo == "ac_nn":
+        from pba_bench.trainers import ac_nn
+
+        return ac_nn.train
+    return {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}[algo]
 
 
 def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
@@ -71,7 +78,7 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
     if cfg.task == "train":
-        result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
+        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
         return _finish(run_dir, env, result, time.perf_counter() - tic)
     if cfg.task == "soft_q_equivalence":
         summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
@@ -103,7 +110,9 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
         files.write_atomic(run_dir / ".hydra" / "overrides.yaml", OmegaConf.to_yaml(OmegaConf.create(list(overrides))))
         dirs.append(run_dir)
     summaries = []
-    if objects[0][2].name in ("ac_nn",):
+    if objects[0][2].name == "ac_nn":
+        from pba_bench.trainers import ac_nn
+
         env = objects[0][0]
         episodes = int(members[0][0].episodes)
         tenth = max(1, episodes // 10)
@@ -125,7 +134,7 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     for i, ((cfg, _, _), run_dir) in enumerate(zip(members, dirs)):
         env, scheme, algo = objects[i]
         tic = time.perf_counter()
-        result = TRAINERS[algo.name](env, scheme, algo, int(cfg.seed), int(cfg.episodes))
+        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes))
         summaries.append(_finish(run_dir, env, result, time.perf_counter() - tic))
         if announce:
             announce(i, summaries[-1])

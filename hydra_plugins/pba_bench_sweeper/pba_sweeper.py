@@ -105,9 +105,12 @@ class PbaSweeper(Sweeper):
             if key.startswith("solo:"):
                 jobs.append(members[0][1])
                 continue
-            size = members[0][2].batch_size
-            for start in range(0, len(members), size):
-                chunk = members[start:start + size]
+            # Interleave, so that every chunk gets a mix of schemes and the parallel jobs take about
+            # equally long (look-ahead agents cost one more forward pass per step); a run's results
+            # do not depend on its batch-mates.
+            n_chunks = -(-len(members) // members[0][2].batch_size)
+            for c in range(n_chunks):
+                chunk = members[c::n_chunks]
                 spec_dir.mkdir(parents=True, exist_ok=True)
                 name = f"{len(jobs):04d}"
                 spec = {"total": len(pending), "members": [
