@@ -33,12 +33,13 @@ def result_config(cfg: DictConfig | dict) -> dict:
     return data
 
 
-def _flatten(d: dict, prefix: str = "") -> dict:
+def flatten(d: dict, prefix: str = "") -> dict:
+    """Nested dicts -> one dict with dotted keys (``{'env': {'p_jump': 0.2}}`` -> ``{'env.p_jump': 0.2}``)."""
     out = {}
     for k, v in d.items():
         key = f"{prefix}{k}"
         if isinstance(v, dict):
-            out.update(_flatten(v, key + "."))
+            out.update(flatten(v, key + "."))
         else:
             out[key] = v
     return out
@@ -46,7 +47,7 @@ def _flatten(d: dict, prefix: str = "") -> dict:
 
 def differing_keys(stored: dict, wanted: dict) -> list[str]:
     """Dotted keys whose values differ between two config dicts (present in either)."""
-    a, b = _flatten(stored), _flatten(wanted)
+    a, b = flatten(stored), flatten(wanted)
     return sorted(k for k in a.keys() | b.keys() if a.get(k, "<missing>") != b.get(k, "<missing>"))
 
 
@@ -62,7 +63,7 @@ def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
     stored = result_config(OmegaConf.load(stored_path)) if stored_path.is_file() else {}
     diff = differing_keys(stored, result_config(cfg))
     if diff:
-        flat_stored, flat_wanted = _flatten(stored), _flatten(result_config(cfg))
+        flat_stored, flat_wanted = flatten(stored), flatten(result_config(cfg))
         shown = ", ".join(f"{k}: {flat_stored.get(k, '<missing>')} -> {flat_wanted.get(k, '<missing>')}"
                           for k in diff[:5])
         raise SweepMismatchError(
@@ -81,5 +82,5 @@ def batch_key(cfg: DictConfig) -> str | None:
         return None
     if cfg.algo.name not in LOCKSTEP_ALGOS:
         return f"sequential:{cfg.algo.name}"
-    flat = _flatten(result_config(cfg))
+    flat = flatten(result_config(cfg))
     return repr(sorted((k, v) for k, v in flat.items() if k not in BATCHABLE_KEYS))

@@ -11,7 +11,7 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pba_bench import files
-from pba_bench.sweep import NON_RESULT_KEYS
+from pba_bench.sweep import NON_RESULT_KEYS, flatten
 
 # Keys that never define a group: the seed is what a group aggregates over.
 NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
@@ -35,16 +35,6 @@ def group_keys(runs: pd.DataFrame) -> list[str]:
     config_cols = [c for c in runs.columns if c.split(".")[0] in {"env", "scheme", "algo"} or c == "episodes"]
     return [c for c in config_cols if c not in NON_GROUP_KEYS
             and runs[c].astype(str).nunique(dropna=False) > 1]
-
-
-def _flat(d: dict, prefix: str = "") -> dict:
-    out = {}
-    for k, v in d.items():
-        if isinstance(v, dict):
-            out.update(_flat(v, f"{prefix}{k}."))
-        else:
-            out[f"{prefix}{k}"] = v
-    return out
 
 
 def read_curve(run_dir: Path) -> pd.DataFrame:
@@ -79,7 +69,7 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
             if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
                 continue
             key = str(run_dir)
-            row = {"run": key, **_flat(config), **_flat(summary)}
+            row = {"run": key, **flatten(config), **flatten(summary)}
             try:
                 curve = read_curve(run_dir)
                 if "env_return" not in curve or len(curve) != summary.get("episodes") or \

@@ -105,15 +105,13 @@ class StackedParams:
 
     def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: torch.dtype):
         n = len(pairs)
-        blocks, self.layers, self.policy_size = [], {"policy": [], "value": []}, 0
-        for net_index, net_name in enumerate(("policy", "value")):
+        blocks = []
+        for net_index in (0, 1):  # policy, then value
             linears = [[m for m in pair[net_index] if isinstance(m, nn.Linear)] for pair in pairs]
             for li in range(len(linears[0])):
                 w = torch.stack([lin[li].weight.detach().T for lin in linears])  # (N, in, out)
                 b = torch.stack([lin[li].bias.detach()[None, :] for lin in linears])  # (N, 1, out)
                 blocks += [w, b]
-                if net_name == "policy":
-                    self.policy_size += w[0].numel() + b[0].numel()
         self.flat = torch.cat([blk.reshape(-1) for blk in blocks]).to(dtype)
         self.leaves, offset = [], 0
         for blk in blocks:
@@ -121,8 +119,8 @@ class StackedParams:
             self.leaves.append(leaf)
             offset += blk.numel()
         n_policy = 2 * len([m for m in pairs[0][0] if isinstance(m, nn.Linear)])
-        self.layers["policy"] = list(zip(self.leaves[0:n_policy:2], self.leaves[1:n_policy:2]))
-        self.layers["value"] = list(zip(self.leaves[n_policy::2], self.leaves[n_policy + 1::2]))
+        self.layers = {"policy": list(zip(self.leaves[0:n_policy:2], self.leaves[1:n_policy:2])),
+                       "value": list(zip(self.leaves[n_policy::2], self.leaves[n_policy + 1::2]))}
         # Agent of every entry of flat, and which entries belong to the policy (for learning rates).
         self.agent_of = torch.cat([torch.arange(n).repeat_interleave(blk[0].numel()) for blk in blocks])
         self.is_policy = torch.cat([torch.full((blk.numel(),), i < n_policy) for i, blk in enumerate(blocks)])
