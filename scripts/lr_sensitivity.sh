@@ -3,7 +3,7 @@
 #   bash scripts/lr_sensitivity.sh             (about 25 minutes on 2 cores; outside reproduce_paper.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
-OUT=${OUT:-outputs/paper/lr_sensitivity}
+OUT=${OUT:-outputs/lr_sensitivity}
 PAR="hydra/launcher=parallel"
 SCHEMES="scheme=none,pbrs,ahead,back"
 start=$(date +%s)
