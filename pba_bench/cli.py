@@ -20,6 +20,7 @@ from omegaconf.errors import OmegaConfBaseException
 from pba_bench import config as config_mod
 from pba_bench import runner
 from pba_bench.exact import SingularPolicyError
+from pba_bench.potentials import PotentialError
 from pba_bench.sweep import SweepMismatchError
 
 _INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
@@ -86,7 +87,7 @@ def task(cfg: DictConfig) -> dict:
         with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
                   file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
             summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
-    except (config_mod.ConfigError, SingularPolicyError) as exc:
+    except (config_mod.ConfigError, SingularPolicyError, PotentialError) as exc:
         # SystemExit passes Hydra's job wrapper untouched, so the user sees only this line.
         _exit_with_error(str(exc))
     print(f"{_progress_name(cfg)}: {runner.one_line(summary)}", flush=True)
@@ -114,7 +115,7 @@ def _run_packed(spec_path: str) -> list[dict]:
 
     try:
         return runner.run_batch(members, announce)
-    except config_mod.ConfigError as exc:
+    except (config_mod.ConfigError, PotentialError) as exc:
         _exit_with_error(str(exc))
 
 

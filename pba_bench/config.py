@@ -23,9 +23,6 @@ class PuddleJumpConfig:
     p_jump: float = 0.2
     alias: bool = True
     max_episode_steps: int = 500
-    u0: float = 0.0  # phi_PBRS in rows 0-1
-    u1: float = 0.1  # phi_PBRS elsewhere (must exceed u0)
-    advice_high: float = 0.15  # phi_PBA of an action that brings the agent closer to the goal
     default_episodes: int = 300
     converge_window: int = 10  # trailing window of the convergence test
     converge_fraction: float = 0.95  # ... whose mean env_return must stay >= fraction * J*
@@ -44,6 +41,10 @@ class MountainCarConfig:
 @dataclass
 class SchemeConfig:
     name: str = "none"
+    # pkg.module:function, (obs, info) -> float for pbrs, (obs, action, info) -> float for
+    # ahead/back; the configs default to the paper's (pba_bench.paper_potentials). Unused by none.
+    potential: str | None = None
+    potential_kwargs: dict[str, Any] = field(default_factory=dict)  # keyword arguments of it
     # Potential of terminal states. 0 is the convention the invariance results need; only the
     # soft-Q Prop. 2 experiment accepts another value, to show what breaks without it.
     terminal_potential: float = 0.0
@@ -76,6 +77,14 @@ class AcNNConfig:
     dtype: str = "float32"  # float64 for the equivalence tests
 
 
+@dataclass
+class Sb3Config:
+    name: str = "sb3_a2c"  # sb3_a2c | sb3_ppo
+    gamma: float = 0.99  # SB3's default; also the shaping wrappers' gamma
+    policy: str = "MlpPolicy"
+    hyperparams: dict[str, Any] = field(default_factory=dict)  # more SB3 constructor arguments
+
+
 TASKS = ("train", "soft_q_equivalence", "exact")
 
 
@@ -95,11 +104,15 @@ class Config:
 
 
 ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig, "mountain_car": MountainCarConfig}
-ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig, "ac_nn": AcNNConfig}
+ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig, "ac_nn": AcNNConfig,
+                "sb3_a2c": Sb3Config, "sb3_ppo": Sb3Config}
 # Which envs each algo can train, and which schemes it implements (PBA with soft-Q is not in the paper).
-ALGO_ENVS = {"ac_tabular": ("puddle_jump",), "soft_q": ("puddle_jump",), "ac_nn": ("mountain_car",)}
+# Stable-Baselines3 learners get shaping from reward wrappers, and look-ahead PBA cannot be one.
+ALGO_ENVS = {"ac_tabular": ("puddle_jump",), "soft_q": ("puddle_jump",), "ac_nn": ("mountain_car",),
+             "sb3_a2c": ("puddle_jump", "mountain_car"), "sb3_ppo": ("puddle_jump", "mountain_car")}
 ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back"), "soft_q": ("none", "pbrs"),
-                "ac_nn": ("none", "pbrs", "ahead", "back")}
+                "ac_nn": ("none", "pbrs", "ahead", "back"), "sb3_a2c": ("none", "pbrs", "back"),
+                "sb3_ppo": ("none", "pbrs", "back")}
 
 
 def register_configs() -> None:
@@ -111,7 +124,9 @@ def register_configs() -> None:
     for name, node in ENV_SCHEMAS.items():
         cs.store(group="env", name=f"{name}_schema", node=node)
     for name, node in ALGO_SCHEMAS.items():
-        cs.store(group="algo", name=f"{name}_schema", node=node)
+        if not name.startswith("sb3_"):
+            cs.store(group="algo", name=f"{name}_schema", node=node)
+    cs.store(group="algo", name="sb3_schema", node=Sb3Config)  # one schema for both SB3 learners
     cs.store(group="scheme", name="scheme_schema", node=SchemeConfig)
 
 
@@ -144,6 +159,8 @@ def validate(cfg: DictConfig) -> None:
         _require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
                  list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
         _require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
+    if algo.startswith("sb3_"):
+        _validate_sb3(cfg)
     if env == "mountain_car":
         e = cfg.env
         _require(e.action_cost >= 0, "env.action_cost", e.action_cost, "a cost >= 0")
@@ -152,6 +169,7 @@ def validate(cfg: DictConfig) -> None:
         _require(1 <= e.converge_min_successes <= e.converge_window, "env.converge_min_successes",
                  e.converge_min_successes, f"an integer in [1, env.converge_window={e.converge_window}]")
     _require(cfg.task != "exact" or env == "puddle_jump", "env", env, "puddle_jump for experiment=exact")
+    scheme_object(cfg)  # imports and checks scheme.potential
     _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence",
              "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "0 (a non-zero terminal potential is only for experiment=soft_q_equivalence)")
@@ -159,7 +177,6 @@ def validate(cfg: DictConfig) -> None:
         e = cfg.env
         _require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
         _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
-        _require(e.u1 > e.u0, "env.u1", e.u1, f"a value > env.u0={e.u0}")
         _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
         _require(e.p_jump > 0 or cfg.task != "exact", "env.p_jump", e.p_jump,
                  "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
@@ -167,10 +184,72 @@ def validate(cfg: DictConfig) -> None:
                  "a fraction in (0, 1]")
 
 
-def to_objects(cfg: DictConfig) -> tuple[Any, str, Any]:
-    """The (env, scheme name, algo) dataclass instances a trainer takes, from a composed config."""
+LEGACY_POTENTIAL_KEYS = ("u0", "u1", "advice_high")
+
+
+def upgrade_recorded(cfg: DictConfig) -> DictConfig:
+    """A run's recorded config.yaml in today's form (for ``pba-bench-rerun`` of older results).
+
+    Runs recorded before potentials were configurable (up to commit f1ca013) kept the gridworld's
+    potential parameters in ``env.u0/u1/advice_high`` and had no ``scheme.potential``: they move
+    to ``scheme.potential_kwargs`` and the paper's function. The numbers they give are unchanged.
+    """
+    from pba_bench import potentials
+
+    if "potential" in cfg.scheme:
+        return cfg
+    legacy = {k: cfg.env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in cfg.env}
+    if cfg.scheme.name == "pbrs":
+        legacy.pop("advice_high", None)
+    cfg.scheme.potential = potentials.default_path(cfg.env.name, cfg.scheme.name)
+    cfg.scheme.potential_kwargs = legacy if cfg.scheme.potential else {}
+    return cfg
+
+
+def scheme_object(cfg: DictConfig):
+    """The ``potentials.Scheme`` (name and resolved potential) of a composed config.
+
+    ``ConfigError`` naming ``scheme.potential`` if the function cannot be imported or called.
+    """
+    from pba_bench import potentials
+
+    scheme = cfg.scheme
+    if scheme.name != "none" and not scheme.get("potential"):
+        raise ConfigError(f"scheme.potential={scheme.get('potential')} is not allowed: scheme={scheme.name} "
+                          "needs a potential, pkg.module:function")
+    kwargs = scheme.get("potential_kwargs")
+    kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
+    return potentials.Scheme(scheme.name, potentials.for_scheme(scheme.name, cfg.env.name, scheme.get("potential"),
+                                                                kwargs))
+
+
+def _validate_sb3(cfg: DictConfig) -> None:
+    import importlib.util
+    import inspect
+
+    algo = cfg.algo.name
+    _require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
+             "it needs Stable-Baselines3: pip install -e \".[sb3]\"")
+    if cfg.env.name == "mountain_car":
+        _require(cfg.env.action_cost == 0.1, "env.action_cost", cfg.env.action_cost,
+                 f"0.1 for algo={algo} (it trains gymnasium's MountainCarContinuous-v0 as it is)")
+    import stable_baselines3
+
+    cls = getattr(stable_baselines3, {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}[algo])
+    hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
+    reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
+    _require(not reserved, f"algo.hyperparams.{reserved[0] if reserved else ''}", "set",
+             "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
+    try:
+        inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
+    except TypeError as exc:
+        raise ConfigError(f"algo.hyperparams={hyper} is not allowed: {cls.__name__} says {exc}") from None
+
+
+def to_objects(cfg: DictConfig) -> tuple[Any, Any, Any]:
+    """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a composed config."""
     env = ENV_SCHEMAS[cfg.env.name](**OmegaConf.to_container(cfg.env, resolve=True))
     algo = ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
     if hasattr(algo, "hidden"):
         algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
-    return env, cfg.scheme.name, algo
+    return env, scheme_object(cfg), algo

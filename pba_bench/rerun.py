@@ -12,6 +12,7 @@ from pathlib import Path
 
 from omegaconf import OmegaConf
 
+from pba_bench import config as config_mod
 from pba_bench import files, runner
 
 
@@ -32,7 +33,7 @@ def rerun(run_dir: Path) -> tuple[bool, str]:
     expected = stored_curve(run_dir)
     if expected is None:
         return False, f"{run_dir}: no curve.csv to compare with"
-    cfg = OmegaConf.load(config_path)
+    cfg = config_mod.upgrade_recorded(OmegaConf.load(config_path))
     with tempfile.TemporaryDirectory() as tmp:
         runner.run(cfg, Path(tmp))
         got = (Path(tmp) / files.CURVE).read_bytes()

@@ -10,18 +10,22 @@ import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import config as config_mod
-from pba_bench import exact, files, metrics, shaping
+from pba_bench import exact, files, metrics, potentials
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
 
 
 def trainer(algo: str):
-    """The ``train`` function of an algo (torch is imported only for the neural trainer)."""
+    """The ``train`` function of an algo (torch is imported only for the neural trainers)."""
     if algo == "ac_nn":
         from pba_bench.trainers import ac_nn
 
         return ac_nn.train
+    if algo.startswith("sb3_"):
+        from pba_bench.trainers import sb3
+
+        return sb3.train
     return {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}[algo]
 
 
@@ -82,7 +86,7 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
         return _finish(run_dir, env, result, time.perf_counter() - tic)
     if cfg.task == "soft_q_equivalence":
         summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
-                                                          cfg.scheme.terminal_potential)}
+                                                          cfg.scheme.terminal_potential, scheme)}
     else:
         summary = {"task": cfg.task, **exact_analysis(env)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
@@ -146,7 +150,7 @@ def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
     model = pj.exact_model(env.p_jump, env.alias)
     best = exact.best_memoryless_policy(model)
     aliased_obs = pj.state_index(*pj.ALIAS_TARGET)
-    phi_s, _ = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    phi_s, _ = potentials.paper_tables()
     shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
     visits = best.evaluation.visits
     return {

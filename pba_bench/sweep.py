@@ -11,11 +11,14 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import files
+from pba_bench.config import upgrade_recorded
 
 # Keys that name or present a run but never change what it computes.
 NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec")
-# Keys in which the members of one batched ac_nn job may differ: each agent has its own.
-BATCHABLE_KEYS = ("seed", "scheme.name", "algo.lr_actor", "algo.lr_critic")
+# Keys in which the members of one batched ac_nn job may differ: each agent has its own (and so
+# its own potential, with any scheme.potential_kwargs.*).
+BATCHABLE_KEYS = ("seed", "scheme.name", "scheme.potential", "algo.lr_actor", "algo.lr_critic")
+BATCHABLE_PREFIXES = ("scheme.potential_kwargs.",)
 # Algorithms whose packed members train in lockstep; the others run one after another.
 LOCKSTEP_ALGOS = ("ac_nn",)
 
@@ -60,7 +63,7 @@ def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
     if files.read_summary(run_dir) is None:
         return False
     stored_path = run_dir / files.CONFIG
-    stored = result_config(OmegaConf.load(stored_path)) if stored_path.is_file() else {}
+    stored = result_config(upgrade_recorded(OmegaConf.load(stored_path))) if stored_path.is_file() else {}
     diff = differing_keys(stored, result_config(cfg))
     if diff:
         flat_stored, flat_wanted = flatten(stored), flatten(result_config(cfg))
@@ -83,4 +86,5 @@ def batch_key(cfg: DictConfig) -> str | None:
     if cfg.algo.name not in LOCKSTEP_ALGOS:
         return f"sequential:{cfg.algo.name}"
     flat = flatten(result_config(cfg))
-    return repr(sorted((k, v) for k, v in flat.items() if k not in BATCHABLE_KEYS))
+    return repr(sorted((k, v) for k, v in flat.items()
+                       if k not in BATCHABLE_KEYS and not k.startswith(BATCHABLE_PREFIXES)))

@@ -3,7 +3,7 @@
 import numpy as np
 import pytest
 
-from pba_bench import metrics
+from pba_bench import metrics, potentials
 from pba_bench.config import AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular
@@ -15,9 +15,10 @@ TRAINERS = [ac_tabular.train, ac_tabular.train_reference]
 def _two_steps(trainer, scheme):
     # Seed 53 draws u = (0.011, 0.719, 0.331): a0 = up, a1 = right and, for look-ahead, the
     # drawn-but-not-executed a2 = down at the truncation. Trajectory (0,0) -> (0,1) -> (1,1).
-    env = PuddleJumpConfig(max_episode_steps=2, u0=0.3, u1=0.5, advice_high=0.6)
+    env = PuddleJumpConfig(max_episode_steps=2)
     algo = AcTabularConfig(lr_actor=0.2, lr_critic=0.001, gamma=0.9)
-    return trainer(env, scheme, algo, 53, 1)
+    kwargs = {"u0": 0.3, "u1": 0.5} | ({} if scheme == "pbrs" else {"advice_high": 0.6})
+    return trainer(env, potentials.Scheme(scheme, potentials.for_scheme(scheme, env.name, None, kwargs)), algo, 53, 1)
 
 
 def _theta_row(a, coef):

@@ -5,7 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pba_bench import exact, shaping
+from pba_bench import exact, potentials, shaping
 from pba_bench.envs import puddle_jump as pj
 
 
@@ -89,7 +89,7 @@ def test_singular_evaluation_is_a_clear_error():
 def gradient_case():
     model = pj.exact_model(0.5, alias=False)
     theta = np.random.default_rng(0).normal(size=(100, 5)) * 0.5
-    phi_s, phi_sa = shaping.puddle_jump_potentials(0.0, 0.1, 0.15)
+    phi_s, phi_sa = potentials.paper_tables()
     return model, theta, phi_s, phi_sa, exact.finite_difference_gradient(model, theta, 1.0)
 
 

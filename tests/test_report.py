@@ -13,11 +13,11 @@ from pba_bench.report import NoRunsError, report
 
 
 def make_run(root, env="puddle_jump", scheme="none", seed=0, p_jump=0.2, first100=100.0, converged=False,
-             etc=None, curve=(1.0, 2.0, 3.0), success=0.5):
-    run = root / f"{env}-{scheme}-p{p_jump}-s{seed}"
+             etc=None, curve=(1.0, 2.0, 3.0), success=0.5, lr_actor=0.2):
+    run = root / f"{env}-{scheme}-p{p_jump}-lr{lr_actor}-s{seed}"
     run.mkdir(parents=True)
     env_cfg = {"name": env, "p_jump": p_jump} if env == "puddle_jump" else {"name": env, "action_cost": 0.1}
-    OmegaConf.save(OmegaConf.create({"env": env_cfg, "scheme": {"name": scheme}, "algo": {"name": "ac_tabular"},
+    OmegaConf.save(OmegaConf.create({"env": env_cfg, "scheme": {"name": scheme}, "algo": {"name": "ac_tabular", "lr_actor": lr_actor},
                                      "seed": seed, "episodes": len(curve), "task": "train", "name": "x"}),
                    run / "config.yaml")
     pd.DataFrame({"episode": range(1, len(curve) + 1), "env_return": curve, "shaped_return": curve,
@@ -89,6 +89,27 @@ def test_p_jump_figure_when_p_jump_varies(tmp_path):
     points = pd.read_csv(tmp_path / "p_jump.csv")
     assert points.mean_return_first_100.tolist() == pytest.approx([10.5, 50.5])
     assert (tmp_path / "p_jump.png").is_file()
+
+
+def test_learning_rate_figure_when_lr_actor_varies(tmp_path):
+    for lr in (0.01, 0.2):
+        for scheme in ("none", "back"):
+            make_run(tmp_path, scheme=scheme, seed=0, lr_actor=lr, first100=lr * 100 + (scheme == "back"))
+    report([tmp_path], tmp_path)
+    points = pd.read_csv(tmp_path / "lr_actor.csv")
+    assert sorted(points.group) == ["scheme=back", "scheme=back", "scheme=none", "scheme=none"]
+    assert points.set_index(["group", "lr_actor"]).loc[("scheme=back", 0.2), "mean_return_first_100"] == 21.0
+    assert (tmp_path / "lr_actor.png").is_file() and not (tmp_path / "p_jump.png").exists()
+
+
+def test_a_key_that_follows_from_the_scheme_is_not_a_group(tmp_path):
+    for scheme in ("none", "pbrs"):
+        run = make_run(tmp_path, scheme=scheme)
+        cfg = OmegaConf.load(run / "config.yaml")
+        cfg.scheme.potential = None if scheme == "none" else "pkg:phi"
+        OmegaConf.save(cfg, run / "config.yaml")
+    report([tmp_path], tmp_path)
+    assert list(pd.read_csv(tmp_path / "convergence_table.csv").columns[:1]) == ["scheme.name"]
 
 
 def test_several_folders_merge_and_mixed_envs_are_reported_apart(tmp_path):

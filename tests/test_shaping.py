@@ -1,24 +1,31 @@
-"""Potentials and the one advice rule, against hand-computed values."""
+"""The paper's potentials and the one advice rule, against hand-computed values."""
 
 import numpy as np
 import pytest
 
-from pba_bench import shaping
+from pba_bench import potentials, shaping
 from pba_bench.envs import puddle_jump as pj
 
 UP, DOWN, LEFT, RIGHT, JUMP = range(5)
 rule = shaping.shaped_td.py_func
 
 
+def tables(**kwargs):
+    """The paper's gridworld potentials (optionally with other parameters) as state tables."""
+    pbrs = potentials.for_scheme("pbrs", "puddle_jump", None, {k: v for k, v in kwargs.items() if k != "advice_high"})
+    pba = potentials.for_scheme("back", "puddle_jump", None, kwargs)
+    return potentials.puddle_jump_tables(pbrs, True)[0], potentials.puddle_jump_tables(pba, True)[1]
+
+
 def test_pbrs_potential_rows():
-    phi_s, _ = shaping.puddle_jump_potentials(0.0, 0.1, 0.15)
+    phi_s, _ = tables()
     assert phi_s[pj.state_index(3, 0)] == 0.0 and phi_s[pj.state_index(3, 1)] == 0.0
     assert phi_s[pj.state_index(3, 3)] == 0.1 and phi_s[pj.state_index(0, 9)] == 0.1
     assert phi_s[pj.GOAL_STATE] == 0.0
 
 
 def test_pba_potential_cells():
-    _, phi = shaping.puddle_jump_potentials(0.0, 0.1, 0.15)
+    _, phi = tables()
     at = lambda x, y: phi[pj.state_index(x, y)]  # noqa: E731
     # (0,0): up and right are closer; down, left (edges) and jump (no-op) are not: rest = -0.3/3.
     assert at(0, 0) == pytest.approx([0.15, -0.1, -0.1, 0.15, -0.1])
@@ -32,7 +39,7 @@ def test_pba_potential_cells():
 
 
 def test_pba_mean_over_actions_is_pbrs_potential():
-    phi_s, phi_sa = shaping.puddle_jump_potentials(0.2, 0.7, 1.3)
+    phi_s, phi_sa = tables(u0=0.2, u1=0.7, advice_high=1.3)
     live = np.arange(100) != pj.GOAL_STATE
     assert np.allclose(phi_sa.mean(axis=1)[live], phi_s[live])
 

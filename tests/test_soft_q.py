@@ -5,6 +5,7 @@ import math
 import numpy as np
 import pytest
 
+from pba_bench import potentials
 from pba_bench.config import PuddleJumpConfig, SoftQConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import soft_q
@@ -14,9 +15,10 @@ UP = 0
 
 def one_step(scheme, q_init, alpha=0.5):
     # Seed 53 first draws u = 0.011: a0 = up under the uniform initial policy, (0,0) -> (0,1).
-    env = PuddleJumpConfig(max_episode_steps=1, u0=0.3, u1=0.5)
+    env = PuddleJumpConfig(max_episode_steps=1)
     algo = SoftQConfig(alpha=alpha, gamma=0.99, lr=0.1, q_init=q_init)
-    return soft_q.train(env, scheme, algo, 53, 1).params["Q"]
+    phi = potentials.for_scheme("pbrs", env.name, None, {"u0": 0.3, "u1": 0.5})
+    return soft_q.train(env, potentials.Scheme(scheme, phi), algo, 53, 1).params["Q"]
 
 
 def test_first_update_by_hand_pbrs_from_zero():

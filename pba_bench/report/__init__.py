@@ -61,8 +61,9 @@ def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None
         bands = figures.curve_bands(runs, col.curves, keys)
         if not bands.empty:
             panels[env], titles[env] = bands.assign(**{"env.name": env}), title
-        if "env.p_jump" in keys:
-            pj.append((env, figures.p_jump_points(runs, keys), title))
+        for x_key in figures.SWEEP_AXES:
+            if x_key in keys:
+                pj.append((env, x_key, figures.sweep_points(runs, keys, x_key), title))
 
     all_keys = sorted({k for ks in varying.values() for k in ks} | {"env.name", "seed"})
     cols = ["run", *[k for k in all_keys if k in col.runs]]
@@ -78,9 +79,9 @@ def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None
         save("curves.csv", pd.concat(panels.values(), ignore_index=True).to_csv(index=False, lineterminator="\n"))
         figures.plot_curves(panels, titles, out_dir / "curves.png")
         written.append(out_dir / "curves.png")
-    for env, points, title in pj:
-        suffix = "" if len(pj) == 1 else f"_{env}"
-        save(f"p_jump{suffix}.csv", points.to_csv(index=False, lineterminator="\n"))
-        figures.plot_p_jump(points, title, out_dir / f"p_jump{suffix}.png")
-        written.append(out_dir / f"p_jump{suffix}.png")
+    for env, x_key, points, title in pj:
+        stem = x_key.split(".")[-1] + ("" if len({e for e, *_ in pj}) == 1 else f"_{env}")
+        save(f"{stem}.csv", points.to_csv(index=False, lineterminator="\n"))
+        figures.plot_sweep(points, x_key, title, out_dir / f"{stem}.png")
+        written.append(out_dir / f"{stem}.png")
     return {"outputs": written, "problems": col.problems, "runs": len(col.runs)}

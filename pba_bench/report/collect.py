@@ -31,10 +31,21 @@ class Collection:
 
 
 def group_keys(runs: pd.DataFrame) -> list[str]:
-    """The resolved config keys that vary across ``runs`` (one env's runs), except the seed."""
+    """The resolved config keys that vary across ``runs`` (one env's runs), except the seed.
+
+    A key that the keys before it already determine is left out (``scheme.potential`` follows
+    from ``scheme.name`` unless someone swept two potentials for one scheme).
+    """
     config_cols = [c for c in runs.columns if c.split(".")[0] in {"env", "scheme", "algo"} or c == "episodes"]
-    return [c for c in config_cols if c not in NON_GROUP_KEYS
-            and runs[c].astype(str).nunique(dropna=False) > 1]
+    text = runs[config_cols].astype(str)
+    keys: list[str] = []
+    for c in config_cols:
+        if c in NON_GROUP_KEYS or text[c].nunique() <= 1:
+            continue
+        if keys and text.groupby(keys)[c].nunique().max() == 1:
+            continue
+        keys.append(c)
+    return keys
 
 
 def read_curve(run_dir: Path) -> pd.DataFrame:

@@ -1,4 +1,4 @@
-"""Figures (matplotlib, Agg): learning curves with bootstrap bands, and return vs p_jump."""
+"""Figures (matplotlib, Agg): learning curves with bootstrap bands, and return vs a swept key."""
 
 from __future__ import annotations
 
@@ -56,27 +56,41 @@ def plot_curves(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: P
     plt.close(fig)
 
 
-def p_jump_points(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
-    """Mean return over the first 100 episodes vs p_jump, per group of the other keys, with 95 % CIs."""
-    others = [k for k in keys if k != "env.p_jump"]
+# Numeric keys that get a "mean first-100 return vs key" figure when a sweep varies them:
+# key -> (axis label, log scale). env.p_jump is the paper's second gridworld figure.
+SWEEP_AXES = {"env.p_jump": ("jump success probability p_j", False),
+              "algo.lr_actor": ("actor learning rate algo.lr_actor", True)}
+
+
+def sweep_points(runs: pd.DataFrame, keys: list[str], x_key: str) -> pd.DataFrame:
+    """Mean return over the first 100 episodes vs ``x_key``, per group of the other keys, with 95 % CIs.
+
+    The x column is named after the key's last part (``p_jump``, ``lr_actor``).
+    """
+    x_col = x_key.split(".")[-1]
+    others = [k for k in keys if k != x_key]
     rows = []
     for values, g in (runs.groupby(others, sort=True, dropna=False) if others else [((), runs)]):
-        for p, s in g.groupby("env.p_jump", sort=True):
-            x = s["mean_return_first_100"].to_numpy(float)
-            low, high = stats.bootstrap_mean_ci(x)
-            rows.append({"group": _name(others, values), "p_jump": p, "runs": len(x),
-                         "mean_return_first_100": float(x.mean()), "ci_low": low, "ci_high": high})
+        for x, s in g.groupby(x_key, sort=True):
+            y = s["mean_return_first_100"].to_numpy(float)
+            low, high = stats.bootstrap_mean_ci(y)
+            rows.append({"group": _name(others, values), x_col: x, "runs": len(y),
+                         "mean_return_first_100": float(y.mean()), "ci_low": low, "ci_high": high})
     return pd.DataFrame(rows)
 
 
-def plot_p_jump(points: pd.DataFrame, title: str, path: Path) -> None:
-    """p_jump.png: the paper's second gridworld figure."""
+def plot_sweep(points: pd.DataFrame, x_key: str, title: str, path: Path) -> None:
+    """<key>.png: mean first-100 return vs a swept numeric key, one line per group, 95 % CIs."""
+    x_col = x_key.split(".")[-1]
+    label, log_x = SWEEP_AXES[x_key]
     fig, ax = plt.subplots(figsize=(7, 4.5))
     for group, g in points.groupby("group", sort=False):
         yerr = np.vstack([g.mean_return_first_100 - g.ci_low, g.ci_high - g.mean_return_first_100])
-        ax.errorbar(g.p_jump, g.mean_return_first_100, yerr=np.nan_to_num(yerr), marker="o", capsize=3,
+        ax.errorbar(g[x_col], g.mean_return_first_100, yerr=np.nan_to_num(yerr), marker="o", capsize=3,
                     label=group)
-    ax.set_xlabel("jump success probability p_j")
+    if log_x:
+        ax.set_xscale("log")
+    ax.set_xlabel(label)
     ax.set_ylabel("mean return, first 100 episodes (95 % CI)")
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)

@@ -6,7 +6,8 @@ default init under the member's seed. One update per env step, with AC-PBA's ste
 and actor targets from ``shaping.shaped_td`` (look-ahead draws a' before the update and adds
 phi(s,a) back; time-limit truncation bootstraps; terminal potentials and V are 0). The critic
 ascends delta * grad V (the paper's minus sign is a typo). The sampled action is clipped to
-[-1, 1] for the env; log-prob and potentials use the unclipped sample.
+[-1, 1] for the env; the log-prob uses the unclipped sample, potentials the clipped action
+(what the env runs, and what a shaping wrapper sees).
 
 Batching: every agent's parameters (policy, then value) are one row of a (N, P) tensor, viewed
 per layer; forward passes are ``baddbmm`` over the agent axis, and Adam is applied elementwise
@@ -31,7 +32,7 @@ import numpy as np
 import torch
 from torch import nn
 
-from pba_bench import shaping
+from pba_bench import potentials, shaping
 from pba_bench.config import AcNNConfig, MountainCarConfig
 from pba_bench.envs import mountain_car as mc
 from pba_bench.trainers.result import RunResult
@@ -43,11 +44,38 @@ DTYPES = {"float32": torch.float32, "float64": torch.float64}
 
 @dataclass(frozen=True)
 class Member:
-    """One run inside a batch."""
+    """One run inside a batch (``scheme``: a ``potentials.Scheme``, or a name for the paper's potential)."""
 
-    scheme: str
+    scheme: potentials.Scheme | str
     algo: AcNNConfig
     seed: int
+
+
+def _env_action(sample: np.ndarray) -> np.ndarray:
+    """The action the env runs for a policy sample: clipped to [-1, 1], float32."""
+    return np.clip(np.asarray(sample, np.float64), -1.0, 1.0).astype(np.float32)
+
+
+def _potential_groups(schemes: list[potentials.Scheme], kind: str) -> list[tuple[potentials.Potential, np.ndarray]]:
+    """(potential, the agents using it) for every distinct potential of ``kind`` among the members."""
+    groups: dict[potentials.Potential, list[int]] = {}
+    for i, scheme in enumerate(schemes):
+        if scheme.potential is not None and scheme.potential.kind == kind:
+            groups.setdefault(scheme.potential, []).append(i)
+    return [(pot, np.array(idx)) for pot, idx in groups.items()]
+
+
+def _evaluate(groups, where: np.ndarray, obs: np.ndarray, actions: np.ndarray | None) -> np.ndarray:
+    """Each agent's potential at its (obs[, action]) where ``where`` holds, 0 elsewhere (float64).
+
+    Potentials are never evaluated at a terminal state (the caller masks it out): they are 0 there.
+    """
+    out = np.zeros(len(obs))
+    for pot, idx in groups:
+        idx = idx[where[idx]]
+        if idx.size:
+            out[idx] = pot.many(obs[idx], None if actions is None else actions[idx, None], {})  # gymnasium's info is {}
+    return out
 
 
 def scale_observation(obs: np.ndarray) -> np.ndarray:
@@ -222,7 +250,9 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
     lr = torch.where(params.is_policy, lr_actor[params.agent_of], lr_critic[params.agent_of])
     adam = MaskedAdam(params, lr)
     gamma = torch.tensor([m.algo.gamma for m in members], dtype=dtype)
-    codes = np.array([shaping.scheme_id(m.scheme) for m in members])
+    schemes = [potentials.as_scheme(m.scheme, env.name) for m in members]
+    codes = np.array([shaping.scheme_id(sc.name) for sc in schemes])
+    state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
     cars = mc.BatchedMountainCar([m.seed for m in members], env.action_cost, env.max_episode_steps)
     noise = Noise([m.seed for m in members])
@@ -245,8 +275,7 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
 
     while active.any():
         act_idx = np.flatnonzero(active)
-        raw = action.detach().numpy().astype(np.float64)
-        clipped = np.clip(raw, -1.0, 1.0).astype(np.float32)
+        clipped = _env_action(action.detach().numpy())
         obs2, reward, term, trunc = cars.step(clipped, active)
         x2 = scale_observation(obs2)
         # Look-ahead: draw a' ~ pi(.|s') before the update; never at termination.
@@ -256,9 +285,11 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
             with torch.no_grad():
                 next_action = _sample(*_policy_head(params, x2, dtype), noise, pre)
 
-        phi_s, phi_sa = shaping.mountain_car_potentials(obs[:, 0], obs[:, 1], raw, np.zeros(n, bool))
-        phi_next, phi_next_sa = shaping.mountain_car_potentials(obs2[:, 0], obs2[:, 1],
-                                                                next_action.numpy(), term)
+        alive = active & ~term
+        phi_s = _evaluate(state_groups, active, obs, None)
+        phi_next = _evaluate(state_groups, alive, obs2, None)
+        phi_sa = _evaluate(action_groups, active, obs, clipped.astype(np.float64))
+        phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, _env_action(next_action.numpy()).astype(np.float64))
         xs = torch.from_numpy(np.stack([x, x2], axis=1)).to(dtype)  # (N, 2 rows: s, s', 2)
         values = params.forward("value", xs)[:, :, 0]
         log_prob = _log_prob(mean, std, action)
@@ -328,21 +359,36 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
     return results
 
 
-def train(env: MountainCarConfig, scheme: str, algo: AcNNConfig, seed: int, episodes: int,
+def train(env: MountainCarConfig, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:
     """One run: the batched trainer with a batch of one."""
     return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress)[0]
 
 
-def train_reference(env: MountainCarConfig, scheme: str, algo: AcNNConfig, seed: int, episodes: int) -> RunResult:
-    """The plain single-agent loop: gymnasium's env, ``nn.Module``s, ``torch.optim.Adam``. The oracle."""
+def train_reference(env: MountainCarConfig, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,
+                    episodes: int, on_step: Callable[[dict], None] | None = None) -> RunResult:
+    """The plain single-agent loop: gymnasium's env, ``nn.Module``s, ``torch.optim.Adam``. The oracle.
+
+    Potentials are called one state at a time (never the vectorized path). ``on_step(step)`` gets
+    a dict per step: obs, info, action (the clipped one the env ran), reward, next_obs, next_info,
+    terminated, truncated, shaped_reward (r + F).
+    """
+    scheme = potentials.as_scheme(scheme, env.name)
+    pot = scheme.potential
     dtype = DTYPES[algo.dtype]
     policy, value = init_networks(seed, list(algo.hidden), algo.dtype)
     opt_pi = torch.optim.Adam(policy.parameters(), lr=algo.lr_actor)
     opt_v = torch.optim.Adam(value.parameters(), lr=algo.lr_critic)
     gym_env = gym.make(mc.GYM_ID, max_episode_steps=env.max_episode_steps)
     noise = np.random.default_rng([seed, 1])
-    code = shaping.scheme_id(scheme)
+    code = shaping.scheme_id(scheme.name)
+
+    def phi(kind, o, a, info):  # this scheme's potential of one state (0 if it uses the other kind)
+        if pot is None or pot.kind != kind:
+            return 0.0
+        if kind == "state":
+            return pot(o, info)
+        return pot(o, info, np.array([min(max(a, -1.0), 1.0)], dtype=np.float32))  # the action the env runs
 
     def sample(obs):
         with torch.no_grad():
@@ -351,21 +397,20 @@ def train_reference(env: MountainCarConfig, scheme: str, algo: AcNNConfig, seed:
             return float(head[0] + std * float(noise.standard_normal()))
 
     curve = _empty_curve()
-    obs, _ = gym_env.reset(seed=seed)
+    obs, info = gym_env.reset(seed=seed)
     for _ in range(episodes):
         a = sample(obs)
         phi_prev, ret, shaped_ret, max_pos, abs_a, t = 0.0, 0.0, 0.0, -np.inf, 0.0, 0
         while True:
             clipped = np.float32(min(max(a, -1.0), 1.0))
-            obs2, r, term, trunc, _ = gym_env.step(np.array([clipped], dtype=np.float32))
+            obs2, r, term, trunc, info2 = gym_env.step(np.array([clipped], dtype=np.float32))
             if env.action_cost != mc.GYM_ACTION_COST:
                 r = (100.0 if term else 0.0) - float(clipped) ** 2 * env.action_cost
             t += 1
             a2 = sample(obs2) if code == shaping.AHEAD and not term else 0.0
-            phi_s = float(obs[0]) + 2.0
-            phi_sa = 1.0 if a * float(obs[1]) > 0 else 0.0
-            phi_next = 0.0 if term else float(obs2[0]) + 2.0
-            phi_next_sa = 1.0 if (not term and a2 * float(obs2[1]) > 0) else 0.0
+            phi_s, phi_sa = phi("state", obs, None, info), phi("action", obs, a, info)
+            phi_next = 0.0 if term else phi("state", obs2, None, info2)
+            phi_next_sa = 0.0 if term or code != shaping.AHEAD else phi("action", obs2, a2, info2)
             x = torch.tensor(np.stack([scale_observation(obs), scale_observation(obs2)]), dtype=dtype)
             v = value(x)[:, 0]
             head = policy(x[0])
@@ -379,6 +424,10 @@ def train_reference(env: MountainCarConfig, scheme: str, algo: AcNNConfig, seed:
             (-(delta * v[0]) - target * log_prob).backward()
             opt_pi.step()
             opt_v.step()
+            if on_step is not None:
+                on_step(dict(obs=obs, info=info, action=np.array([clipped], dtype=np.float32), reward=r,
+                             next_obs=obs2, next_info=info2, terminated=term, truncated=trunc,
+                             shaped_reward=float(shaped)))
             ret += r
             shaped_ret += float(shaped)
             max_pos = max(max_pos, float(obs2[0]))
@@ -387,9 +436,9 @@ def train_reference(env: MountainCarConfig, scheme: str, algo: AcNNConfig, seed:
                 break
             a = a2 if code == shaping.AHEAD else sample(obs2)
             phi_prev = phi_sa
-            obs = obs2
+            obs, info = obs2, info2
         for k, val in zip(curve, (ret, shaped_ret, t, bool(term), max_pos, abs_a / t)):
             curve[k].append(val)
-        obs, _ = gym_env.reset()
+        obs, info = gym_env.reset()
     out = {k: np.asarray(v) for k, v in curve.items()}
     return RunResult(curve=out, env_steps=int(out["length"].sum()))

@@ -26,7 +26,7 @@ import gymnasium as gym
 import numba
 import numpy as np
 
-from pba_bench import shaping
+from pba_bench import potentials, shaping
 from pba_bench.config import AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult
@@ -100,13 +100,17 @@ def _empty_curve(episodes: int) -> dict[str, np.ndarray]:
     }
 
 
-def train(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int, episodes: int,
+def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:
-    """Train tabular AC-PBA (compiled) for ``episodes`` episodes; ``on_progress(n)`` after each chunk."""
+    """Train tabular AC-PBA (compiled) for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
+
+    ``scheme``: a ``potentials.Scheme``, or a scheme name (then with the paper's potential).
+    """
+    scheme = potentials.as_scheme(scheme, env.name)
     rng = np.random.default_rng(seed)
     theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     V = np.zeros(pj.N_STATES)
-    phi_s, phi_sa = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    phi_s, phi_sa = potentials.puddle_jump_tables(scheme.potential, env.alias)
     curve = _empty_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     for first in range(0, episodes, chunk):
@@ -114,19 +118,21 @@ def train(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int, 
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], pj.observation_map(env.alias), env.p_jump,
                       env.max_episode_steps, phi_s, phi_sa,
-                      shaping.scheme_id(scheme), algo.gamma, algo.lr_actor, algo.lr_critic)
+                      shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic)
         if on_progress is not None:
             on_progress(first + count)
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
 
 
-def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, seed: int,
-                    episodes: int) -> RunResult:
+def train_reference(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int,
+                    episodes: int, on_step: Callable[..., None] | None = None) -> RunResult:
     """The same algorithm as a plain Python loop over ``gymnasium.make("pba_bench/PuddleJump-v0")``.
 
     The correctness oracle for ``train``: same Generator (shared with the env), same draws in the
-    same order, same arithmetic.
+    same order, same arithmetic. ``on_step(step)`` gets a dict per step: obs, info, action, reward,
+    next_obs, next_info, terminated, truncated and shaped_reward (r + F), to compare with wrappers.
     """
+    scheme = potentials.as_scheme(scheme, env.name)
     rng = np.random.default_rng(seed)
     gym_env = gym.make("pba_bench/PuddleJump-v0", p_jump=env.p_jump, alias=env.alias,
                        max_episode_steps=env.max_episode_steps)
@@ -134,8 +140,8 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
     theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     V = np.zeros(pj.N_STATES)
     probs = np.empty(pj.N_ACTIONS)
-    phi_s, phi_sa = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
-    code = shaping.scheme_id(scheme)
+    phi_s, phi_sa = potentials.puddle_jump_tables(scheme.potential, env.alias)
+    code = shaping.scheme_id(scheme.name)
     gamma = algo.gamma
     boltzmann = boltzmann_row.py_func
     sample = sample_action.py_func
@@ -149,6 +155,7 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
         a = sample(probs, rng.random())
         phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
         while True:
+            info_s = info
             o2, r, terminated, truncated, info = gym_env.step(a)
             s2 = pj.state_index(*info["state"])
             t += 1
@@ -158,6 +165,9 @@ def train_reference(env: PuddleJumpConfig, scheme: str, algo: AcTabularConfig, s
                 a2 = sample(probs, rng.random())
             shaped, delta, tgt = rule(code, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a],
                                       phi_sa[s2, a2], phi_prev, V[o], V[o2])
+            if on_step is not None:
+                on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
+                             terminated=terminated, truncated=truncated, shaped_reward=shaped))
             boltzmann(theta, o, 1.0, probs)
             update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs)
             ret += r

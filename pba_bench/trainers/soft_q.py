@@ -17,8 +17,8 @@ from dataclasses import replace
 import numba
 import numpy as np
 
-from pba_bench import shaping
-from pba_bench.config import PuddleJumpConfig, SoftQConfig
+from pba_bench import potentials, shaping
+from pba_bench.config import ConfigError, PuddleJumpConfig, SoftQConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
@@ -68,26 +68,37 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
     return k
 
 
-def observation_potential(env: PuddleJumpConfig) -> np.ndarray:
-    """phi_PBRS per observation (aliased states share their potential, so this is well defined)."""
-    phi_s, _ = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+def _state_potential(scheme: potentials.Scheme) -> potentials.Potential:
+    """The PBRS potential of ``scheme``; for ``none`` (q_init=potential), the paper's when it has none."""
+    return scheme.potential or potentials.for_scheme("pbrs", "puddle_jump")
+
+
+def observation_potential(env: PuddleJumpConfig, scheme: potentials.Scheme) -> np.ndarray:
+    """phi_PBRS per observation, for Q0 + phi (aliased states must share their potential)."""
+    phi_s, _ = potentials.puddle_jump_tables(_state_potential(scheme), env.alias)
     obs_of = pj.observation_map(env.alias)
     phi_obs = np.zeros(pj.N_STATES)
     phi_obs[obs_of] = phi_s
     if not np.array_equal(phi_obs[obs_of], phi_s):
-        raise ValueError("aliased states have different PBRS potentials: Q0 + phi(obs) is undefined")
+        raise ConfigError(f"scheme.potential={_state_potential(scheme).path} differs between the aliased states: "
+                          "Q0 + phi(obs) (algo.q_init=potential) needs one value per observation")
     return phi_obs
 
 
-def train(env: PuddleJumpConfig, scheme: str, algo: SoftQConfig, seed: int, episodes: int,
+def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
           record: bool = False) -> RunResult:
-    """Train tabular soft Q-learning. ``record`` keeps every update (obs, action, lr*delta) in ``params``."""
+    """Train tabular soft Q-learning. ``record`` keeps every update (obs, action, lr*delta) in ``params``.
+
+    ``scheme``: ``pbrs`` shapes with its potential; ``none`` does not shape (its potential, if
+    given, is the phi of algo.q_init=potential; else the paper's).
+    """
+    scheme = potentials.as_scheme(scheme, env.name)
     rng = np.random.default_rng(seed)
-    phi_s, _ = shaping.puddle_jump_potentials(env.u0, env.u1, env.advice_high)
+    phi_s, _ = potentials.puddle_jump_tables(scheme.potential if scheme.name == "pbrs" else None, env.alias)
     Q = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     if algo.q_init == "potential":
-        Q += observation_potential(env)[:, None]
+        Q += observation_potential(env, scheme)[:, None]
     size = episodes * env.max_episode_steps if record else 0
     trace_o, trace_a = np.zeros(size, np.int64), np.zeros(size, np.int64)
     trace_dq = np.zeros(size)
@@ -99,7 +110,7 @@ def train(env: PuddleJumpConfig, scheme: str, algo: SoftQConfig, seed: int, epis
         count = min(chunk, episodes - first)
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], pj.observation_map(env.alias), env.p_jump, env.max_episode_steps,
-                          phi_s, terminal_potential, shaping.scheme_id(scheme), algo.gamma, algo.alpha, algo.lr,
+                          phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
                           trace_o, trace_a, trace_dq, k)
         if on_progress is not None:
             on_progress(first + count)
@@ -110,16 +121,18 @@ def train(env: PuddleJumpConfig, scheme: str, algo: SoftQConfig, seed: int, epis
 
 
 def equivalence(env: PuddleJumpConfig, algo: SoftQConfig, seed: int, episodes: int,
-                terminal_potential: float = 0.0) -> dict:
+                terminal_potential: float = 0.0, scheme: potentials.Scheme | str = "pbrs") -> dict:
     """Prop. 2 as an experiment: PBRS from Q0 vs no shaping from Q0 + phi, same seed (same stream).
 
     Returns the largest |Delta Q_k - Delta Q'_k| over every step k and entry (over the steps while
     both agents took the same actions), the largest |Q' - Q - phi| at the end, whether the action
     sequences agree, and the number of updates and terminal transitions compared.
     """
+    pbrs = potentials.as_scheme(scheme, env.name)
     zero, init = replace(algo, q_init="zero"), replace(algo, q_init="potential")
-    shaped = train(env, "pbrs", zero, seed, episodes, terminal_potential=terminal_potential, record=True)
-    plain = train(env, "none", init, seed, episodes, record=True)
+    shaped = train(env, pbrs, zero, seed, episodes, terminal_potential=terminal_potential, record=True)
+    unshaped = potentials.Scheme("none", pbrs.potential)  # its potential only initialises Q0 + phi
+    plain = train(env, unshaped, init, seed, episodes, record=True)
     a, b = shaped.params, plain.params
     n = min(len(a["trace_obs"]), len(b["trace_obs"]))
     same = (a["trace_obs"][:n] == b["trace_obs"][:n]) & (a["trace_action"][:n] == b["trace_action"][:n])
@@ -133,7 +146,7 @@ def equivalence(env: PuddleJumpConfig, algo: SoftQConfig, seed: int, episodes: i
     starts = np.r_[0, np.flatnonzero(np.diff(entry[order])) + 1]
     offsets = np.repeat(np.r_[0.0, sums[starts[1:] - 1]], np.diff(np.r_[starts, common]))
     max_gap = float(np.abs(sums - offsets).max()) if common else 0.0
-    phi_obs = observation_potential(env)
+    phi_obs = observation_potential(env, unshaped)
     scale = float(np.abs(b["Q"]).max())
     terminals = int(shaped.curve["reached_goal"].sum())
     return {

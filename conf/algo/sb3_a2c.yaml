@@ -1,0 +1,10 @@
+# Stable-Baselines3 A2C (its defaults: n_steps 5, RMSprop lr 7e-4) on the Gymnasium env wrapped by
+# PotentialShaping (scheme=pbrs) or LookBackAdvice (scheme=back). Needs the extra: pip install -e ".[sb3]".
+defaults:
+  - sb3_schema
+  - _self_
+
+name: sb3_a2c
+gamma: 0.99          # the learner's discount and the shaping wrappers'
+policy: MlpPolicy
+hyperparams: {}      # more A2C arguments, e.g. +algo.hyperparams.learning_rate=1e-3

@@ -1,0 +1,189 @@
+"""Potentials from config: resolve ``scheme.potential=pkg.module:function``, check it, evaluate it.
+
+A potential is a plain function: ``(obs, info) -> float`` for PBRS (a state potential),
+``(obs, action, info) -> float`` for look-ahead / look-back PBA (an action potential), with any
+keyword arguments from ``scheme.potential_kwargs``. It is looked up with
+``hydra.utils.get_method`` (never ``eval``); an import failure or a signature that cannot take
+those arguments is a one-line ``ConfigError`` naming the key, before any work starts. A value
+that is not a finite scalar raises ``PotentialError`` at the first evaluation that returns it,
+naming the potential, the state and the value.
+"""
+
+from __future__ import annotations
+
+import functools
+import inspect
+import math
+from collections.abc import Callable
+from dataclasses import dataclass, field
+from typing import Any
+
+import numpy as np
+
+from pba_bench.config import ConfigError
+
+STATE_SCHEMES = ("pbrs",)
+ACTION_SCHEMES = ("ahead", "back")
+
+
+class PotentialError(ValueError):
+    """A potential returned something other than one finite number."""
+
+
+def vectorized(fn: Callable) -> Callable:
+    """Mark a potential as also accepting a leading batch axis (k observations -> k values).
+
+    The contract: the batched call equals k single calls, element by element. Batched trainers
+    then call it once per step instead of once per agent.
+    """
+    fn.vectorized = True
+    return fn
+
+
+def default_path(env_name: str, scheme_name: str) -> str | None:
+    """The paper's potential for an env and scheme, as the ``module:function`` the configs name."""
+    if scheme_name in STATE_SCHEMES:
+        return f"pba_bench.paper_potentials:{env_name}_pbrs"
+    if scheme_name in ACTION_SCHEMES:
+        return f"pba_bench.paper_potentials:{env_name}_pba"
+    return None
+
+
+@dataclass(frozen=True)
+class Potential:
+    """A resolved potential: ``kind`` is "state" (obs, info) or "action" (obs, action, info)."""
+
+    path: str
+    kind: str
+    fn: Callable = field(compare=False)
+    kwargs: tuple[tuple[str, Any], ...] = ()
+    key: str = "scheme.potential"  # what errors name: the config key, or "" for a wrapper's function
+
+    @property
+    def label(self) -> str:
+        return f"{self.key}={self.path}" if self.key else self.path
+
+    @property
+    def is_vectorized(self) -> bool:
+        return bool(getattr(self.fn, "vectorized", False))
+
+    def _raw(self, obs, action, info):
+        kw = dict(self.kwargs)
+        return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
+
+    def __call__(self, obs, info, action=None) -> float:
+        """phi(obs, info) or phi(obs, action, info) as a float; ``PotentialError`` unless finite scalar."""
+        value = self._raw(obs, action, info)
+        if np.ndim(value) != 0:
+            raise PotentialError(f"potential {self.label} returned a non-scalar {value!r} "
+                                 f"(shape {np.shape(value)}) at obs={obs!r}: it must return one float")
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            raise PotentialError(f"potential {self.label} returned {value!r} at obs={obs!r}: it must return "
+                                 "one float") from None
+        if not math.isfinite(number):
+            raise PotentialError(f"potential {self.label} returned {number} at obs={obs!r}, action={action!r}: "
+                                 "it must be finite")
+        return number
+
+    def many(self, obs: np.ndarray, actions: np.ndarray | None, info: dict) -> np.ndarray:
+        """k values for k rows of ``obs`` (and ``actions``), sharing one ``info``; float64.
+
+        Uses the batched call when the function is ``@vectorized``, k single calls otherwise.
+        """
+        if not self.is_vectorized:
+            rows = range(len(obs))
+            return np.array([self(obs[i], info, None if actions is None else actions[i]) for i in rows],
+                            dtype=np.float64)
+        values = np.asarray(self._raw(obs, actions, info), dtype=np.float64)
+        if values.shape != (len(obs),):
+            raise PotentialError(f"potential {self.label} (vectorized) returned shape {values.shape} for "
+                                 f"{len(obs)} observations: it must return one value per observation")
+        bad = ~np.isfinite(values)
+        if bad.any():
+            i = int(np.flatnonzero(bad)[0])
+            raise PotentialError(f"potential {self.label} returned {values[i]} at obs={obs[i]!r}: it must be finite")
+        return values
+
+
+def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme.potential") -> Potential:
+    """Import ``pkg.module:function`` (or ``pkg.module.function``) and check it takes the arguments
+    of a ``kind`` potential ("state" or "action") plus ``kwargs``; ``ConfigError`` naming ``key``."""
+    from hydra.utils import get_method
+
+    kwargs = dict(kwargs or {})
+    try:
+        fn = get_method(path.replace(":", "."))
+    except Exception as exc:  # ImportError, AttributeError, ValueError: all mean "cannot find it"
+        raise ConfigError(f"{key}={path} cannot be imported ({type(exc).__name__}: "
+                          f"{str(exc).splitlines()[0]}); expected pkg.module:function") from None
+    expected = "(obs, info)" if kind == "state" else "(obs, action, info)"
+    positional = (None, None) if kind == "state" else (None, None, None)
+    try:
+        inspect.signature(fn).bind(*positional, **kwargs)
+    except TypeError as exc:
+        extra = f" with keyword arguments {sorted(kwargs)}" if kwargs else ""
+        raise ConfigError(f"{key}={path} has signature {inspect.signature(fn)}, which cannot be called as "
+                          f"{expected}{extra} ({exc}); a {'PBRS' if kind == 'state' else 'PBA'} potential "
+                          f"takes {expected}") from None
+    except ValueError:  # builtins without a signature: trust them
+        pass
+    return Potential(path=path, kind=kind, fn=fn, kwargs=tuple(sorted(kwargs.items())), key=key)
+
+
+def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict | None = None) -> Potential | None:
+    """The potential a scheme uses (``path`` or the paper's), or None for ``none``."""
+    if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
+        return None
+    kind = "state" if scheme in STATE_SCHEMES else "action"
+    return resolve(path or default_path(env_name, scheme), kind, kwargs)
+
+
+def puddle_jump_tables(potential: Potential | None, alias: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Tabulate a gridworld potential over true states: (phi_s[s], phi_sa[s, a]), read-only.
+
+    The gridworld is finite and its potential depends on (obs, state[, action]) only, so one
+    call per entry here is exact and lets the compiled loops index arrays. The goal (terminal)
+    stays 0; the other table (the one the scheme does not read) is all 0.
+    """
+    from pba_bench.envs import puddle_jump as pj
+
+    phi_s = np.zeros(pj.N_STATES)
+    phi_sa = np.zeros((pj.N_STATES, pj.N_ACTIONS))
+    obs_of = pj.observation_map(alias)
+    if potential is not None:
+        for s in range(pj.N_STATES):
+            if s == pj.GOAL_STATE:
+                continue
+            obs, info = np.int64(obs_of[s]), {"state": pj.cell(s)}
+            if potential.kind == "state":
+                phi_s[s] = potential(obs, info)
+            else:
+                phi_sa[s] = [potential(obs, info, a) for a in range(pj.N_ACTIONS)]
+    phi_s.flags.writeable = False
+    phi_sa.flags.writeable = False
+    return phi_s, phi_sa
+
+
+@functools.cache
+def paper_tables() -> tuple[np.ndarray, np.ndarray]:
+    """The paper's gridworld potentials with their defaults: (phi_PBRS[s], phi_PBA[s, a])."""
+    phi_s, _ = puddle_jump_tables(for_scheme("pbrs", "puddle_jump"), alias=True)
+    _, phi_sa = puddle_jump_tables(for_scheme("back", "puddle_jump"), alias=True)
+    return phi_s, phi_sa
+
+
+@dataclass(frozen=True)
+class Scheme:
+    """What a trainer needs of a shaping scheme: its name and its resolved potential (None: none)."""
+
+    name: str
+    potential: Potential | None = None
+
+
+def as_scheme(scheme: Scheme | str, env_name: str) -> Scheme:
+    """A ``Scheme``; a bare name gets the paper's potential for ``env_name`` (handy in tests)."""
+    if isinstance(scheme, Scheme):
+        return scheme
+    return Scheme(scheme, for_scheme(scheme, env_name))

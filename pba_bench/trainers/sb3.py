@@ -1,0 +1,121 @@
+"""Stable-Baselines3's A2C and PPO on the shaping wrappers (``algo=sb3_a2c|sb3_ppo``, extra ``sb3``).
+
+The question this answers: does the paper's result hold for a standard library's learner, not
+only for this repo's AC-PBA? The env is the Gymnasium env as is (``gymnasium.make``), wrapped by
+``PotentialShaping`` (``scheme=pbrs``) or ``LookBackAdvice`` (``scheme=back``) with the scheme's
+potential and the algo's gamma; look-ahead PBA needs the learner's cooperation and is not offered
+(see ``pba_bench.wrappers``). Training stops when the ``episodes``-th episode ends; the curve has
+the same columns as the env's own trainer, so the report treats these runs like any other.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+
+import gymnasium as gym
+import numpy as np
+
+from pba_bench import potentials
+from pba_bench.config import Sb3Config
+from pba_bench.envs import mountain_car as mc
+from pba_bench.trainers.result import RunResult
+from pba_bench.wrappers import LookBackAdvice, PotentialShaping
+
+ALGOS = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}
+
+
+class EpisodeRecorder(gym.Wrapper):
+    """Outermost wrapper: one curve row per finished episode (env return from ``info["env_reward"]``)."""
+
+    def __init__(self, env: gym.Env, mountain_car: bool):
+        super().__init__(env)
+        self.mountain_car = mountain_car
+        self.curve: dict[str, list] = {k: [] for k in ("env_return", "shaped_return", "length", "reached_goal")}
+        if mountain_car:
+            self.curve.update(max_position=[], mean_abs_action=[])
+        self._ep = None
+
+    def reset(self, **kwargs):
+        obs, info = self.env.reset(**kwargs)
+        self._ep = {"ret": 0.0, "shaped": 0.0, "t": 0, "max_pos": -np.inf, "abs_a": 0.0}
+        return obs, info
+
+    def step(self, action):
+        obs, reward, terminated, truncated, info = self.env.step(action)
+        ep = self._ep
+        ep["ret"] += info.get("env_reward", reward)
+        ep["shaped"] += reward
+        ep["t"] += 1
+        if self.mountain_car:
+            ep["max_pos"] = max(ep["max_pos"], float(obs[0]))
+            ep["abs_a"] += abs(float(np.asarray(action).reshape(-1)[0]))
+        if terminated or truncated:
+            c = self.curve
+            c["env_return"].append(ep["ret"])
+            c["shaped_return"].append(ep["shaped"])
+            c["length"].append(ep["t"])
+            c["reached_goal"].append(bool(terminated))
+            if self.mountain_car:
+                c["max_position"].append(ep["max_pos"])
+                c["mean_abs_action"].append(ep["abs_a"] / ep["t"])
+        return obs, reward, terminated, truncated, info
+
+    @property
+    def episodes(self) -> int:
+        return len(self.curve["length"])
+
+
+def make_env(env_cfg, scheme: potentials.Scheme, gamma: float) -> EpisodeRecorder:
+    """The Gymnasium env of ``env_cfg``, shaped by ``scheme`` (none | pbrs | back), recorded."""
+    if env_cfg.name == "puddle_jump":
+        env = gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, alias=env_cfg.alias,
+                       max_episode_steps=env_cfg.max_episode_steps)
+    else:
+        env = gym.make(mc.GYM_ID, max_episode_steps=env_cfg.max_episode_steps)
+    if scheme.name == "pbrs":
+        env = PotentialShaping(env, scheme.potential, gamma)
+    elif scheme.name == "back":
+        env = LookBackAdvice(env, scheme.potential, gamma)
+    elif scheme.name != "none":
+        raise ValueError(f"scheme={scheme.name}: Stable-Baselines3 runs take none, pbrs or back")
+    return EpisodeRecorder(env, mountain_car=env_cfg.name == "mountain_car")
+
+
+def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, episodes: int,
+          on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """Train SB3 A2C/PPO (``algo.name``) until ``episodes`` episodes have ended; one curve row each.
+
+    ``algo.hyperparams`` go to the SB3 constructor (its defaults otherwise); ``algo.gamma`` is both
+    the learner's discount and the wrappers'. Deterministic for a seed on one machine (CPU).
+    """
+    import stable_baselines3
+    import torch
+    from stable_baselines3.common.callbacks import BaseCallback
+
+    scheme = potentials.as_scheme(scheme, env.name)
+    recorder = make_env(env, scheme, algo.gamma)
+    tenth = max(1, episodes // 10)
+
+    class StopAfterEpisodes(BaseCallback):
+        def __init__(self):
+            super().__init__()
+            self.reported = 0
+
+        def _on_step(self) -> bool:
+            done = recorder.episodes
+            if on_progress is not None and done // tenth > self.reported // tenth:
+                self.reported = done
+                on_progress(done)
+            return done < episodes
+
+    cls = getattr(stable_baselines3, ALGOS[algo.name])
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
+    try:
+        model = cls(algo.policy, recorder, gamma=algo.gamma, seed=seed, device="cpu", **dict(algo.hyperparams))
+        model.learn(total_timesteps=episodes * env.max_episode_steps + 1, callback=StopAfterEpisodes())
+    finally:
+        torch.set_num_threads(threads)
+    curve = {k: np.asarray(v, dtype=np.bool_ if k == "reached_goal" else (np.int64 if k == "length" else np.float64))
+             for k, v in recorder.curve.items()}
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()))
