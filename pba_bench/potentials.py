@@ -145,7 +145,8 @@ def puddle_jump_tables(potential: Potential | None, alias: bool) -> tuple[np.nda
 
     The gridworld is finite and its potential depends on (obs, state[, action]) only, so one
     call per entry here is exact and lets the compiled loops index arrays. The goal (terminal)
-    stays 0; the other table (the one the scheme does not read) is all 0.
+    and the puddle cells (never occupied) stay 0, and are never passed to the function; the
+    other table (the one the scheme does not read) is all 0.
     """
     from pba_bench.envs import puddle_jump as pj
 
@@ -154,7 +155,7 @@ def puddle_jump_tables(potential: Potential | None, alias: bool) -> tuple[np.nda
     obs_of = pj.observation_map(alias)
     if potential is not None:
         for s in range(pj.N_STATES):
-            if s == pj.GOAL_STATE:
+            if s == pj.GOAL_STATE or pj.cell(s)[1] == pj.PUDDLE_ROW:
                 continue
             obs, info = np.int64(obs_of[s]), {"state": pj.cell(s)}
             if potential.kind == "state":
