@@ -1,0 +1,5 @@
+- scheme=none
+- seed=1
+- algo.lr_actor=0.05
+- env.alias=False
+- batch_spec=/work/frozen/outputs/lr_sensitivity/gridworld/.batches/0011.yaml

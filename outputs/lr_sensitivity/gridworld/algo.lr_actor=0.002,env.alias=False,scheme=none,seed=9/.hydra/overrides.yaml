@@ -1,0 +1,4 @@
+- scheme=none
+- seed=9
+- algo.lr_actor=0.002
+- env.alias=False

@@ -1,0 +1,4 @@
+- scheme=ahead
+- seed=9
+- algo.lr_actor=0.002
+- env.alias=True

@@ -1,0 +1,4 @@
+- scheme=none
+- seed=10
+- algo.lr_actor=0.002
+- env.alias=True

@@ -1,0 +1,4 @@
+- scheme=none
+- seed=11
+- algo.lr_actor=0.002
+- env.alias=True

@@ -1,0 +1,4 @@
+- scheme=none
+- seed=1
+- algo.lr_actor=0.01
+- env.alias=False

@@ -1,0 +1,4 @@
+- scheme=none
+- seed=17
+- algo.lr_actor=0.01
+- env.alias=True

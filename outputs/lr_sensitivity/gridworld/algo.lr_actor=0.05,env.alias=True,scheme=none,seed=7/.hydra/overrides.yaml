@@ -1,0 +1,4 @@
+- scheme=none
+- seed=7
+- algo.lr_actor=0.05
+- env.alias=True

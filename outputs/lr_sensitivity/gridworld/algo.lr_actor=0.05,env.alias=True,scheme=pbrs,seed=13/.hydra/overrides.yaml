@@ -1,0 +1,4 @@
+- scheme=pbrs
+- seed=13
+- algo.lr_actor=0.05
+- env.alias=True

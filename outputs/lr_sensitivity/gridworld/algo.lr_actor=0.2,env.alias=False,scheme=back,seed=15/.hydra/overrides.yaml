@@ -1,0 +1,4 @@
+- scheme=back
+- seed=15
+- algo.lr_actor=0.2
+- env.alias=False

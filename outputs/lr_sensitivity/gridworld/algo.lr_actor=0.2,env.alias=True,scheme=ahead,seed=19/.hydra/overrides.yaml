@@ -1,0 +1,4 @@
+- scheme=ahead
+- seed=19
+- algo.lr_actor=0.2
+- env.alias=True

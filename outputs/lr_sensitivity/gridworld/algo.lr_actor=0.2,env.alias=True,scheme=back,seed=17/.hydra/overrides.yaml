@@ -1,0 +1,4 @@
+- scheme=back
+- seed=17
+- algo.lr_actor=0.2
+- env.alias=True

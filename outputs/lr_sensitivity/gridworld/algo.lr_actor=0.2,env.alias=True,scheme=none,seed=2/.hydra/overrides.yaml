@@ -1,0 +1,4 @@
+- scheme=none
+- seed=2
+- algo.lr_actor=0.2
+- env.alias=True

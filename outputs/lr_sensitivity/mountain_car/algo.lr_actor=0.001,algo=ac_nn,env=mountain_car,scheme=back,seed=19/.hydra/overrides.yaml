@@ -1,0 +1,6 @@
+- env=mountain_car
+- algo=ac_nn
+- scheme=back
+- seed=19
+- algo.lr_actor=0.001
+- batch_size=120
