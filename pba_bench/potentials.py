@@ -69,7 +69,12 @@ class Potential:
 
     def _raw(self, obs, action, info):
         kw = dict(self.kwargs)
-        return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
+        try:
+            return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
+        except Exception as exc:  # the user's function failed: say where, keep the cause chained
+            call = "(obs, info)" if self.kind == "state" else "(obs, action, info)"
+            raise PotentialError(f"potential {self.label} raised {type(exc).__name__}: {exc} when called as "
+                                 f"{call} with obs={obs!r}" + ("" if action is None else f", action={action!r}")) from exc
 
     def __call__(self, obs, info, action=None) -> float:
         """phi(obs, info) or phi(obs, action, info) as a float; ``PotentialError`` unless finite scalar."""

@@ -44,14 +44,21 @@ def bench_tabular(quick: bool) -> list[tuple[str, float, str, float]]:
     return rows
 
 
-def sb3_a2c_steps_per_second(steps: int) -> float | None:
+def sb3_a2c_steps_per_second(steps: int, shaped: bool = False) -> float | None:
+    """SB3 A2C's env steps/s on mountain car; ``shaped``: behind the LookBackAdvice wrapper."""
     try:
         from stable_baselines3 import A2C
     except ImportError:
         return None
     import gymnasium as gym
 
-    model = A2C("MlpPolicy", gym.make("MountainCarContinuous-v0"), device="cpu", seed=0)
+    from pba_bench.paper_potentials import mountain_car_pba
+    from pba_bench.wrappers import LookBackAdvice
+
+    env = gym.make("MountainCarContinuous-v0")
+    if shaped:
+        env = LookBackAdvice(env, mountain_car_pba, gamma=0.99)
+    model = A2C("MlpPolicy", env, device="cpu", seed=0)
     model.learn(200)  # warm-up
     tic = time.perf_counter()
     model.learn(total_timesteps=steps)
@@ -66,6 +73,8 @@ def bench_mountain_car(quick: bool) -> list[tuple[str, float, str, float]]:
     rows = [("mountain car, plain single-agent loop", plain, "-", 1.0)]
     if sb3 is not None:
         rows.append(("mountain car, SB3 A2C (n_steps=5)", sb3, "plain single-agent loop", sb3 / plain))
+        shaped = sb3_a2c_steps_per_second(1000 if quick else 3000, shaped=True)
+        rows.append(("mountain car, SB3 A2C + LookBackAdvice wrapper", shaped, "SB3 A2C", shaped / sb3))
     for n in (1, 10) if quick else (1, 10, 40, 100):
         members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
         tic = time.perf_counter()

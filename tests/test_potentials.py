@@ -78,6 +78,8 @@ def test_a_non_finite_or_non_scalar_value_names_the_key_and_the_value():
         Potential("x:y", "state", lambda obs, info: float("nan"))(0, {})
     with pytest.raises(PotentialError, match="non-scalar"):
         Potential("x:y", "state", lambda obs, info: [1.0, 2.0])(0, {})
+    with pytest.raises(PotentialError, match=r"scheme.potential=x:y raised TypeError: .* \(obs, action, info\)"):
+        Potential("x:y", "action", lambda obs, info, scale=1.0: info["state"])(0, {}, 3)  # a PBRS function as PBA
     with pytest.raises(PotentialError, match="returned inf"):
         Potential("x:y", "state", pp.mountain_car_pbrs).many(np.array([[np.inf, 0.0]]), None, {})
 
