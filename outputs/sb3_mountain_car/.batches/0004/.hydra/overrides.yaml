@@ -1,0 +1,6 @@
+- env=mountain_car
+- algo=sb3_a2c
+- scheme=none
+- seed=4
+- batch_size=5
+- batch_spec=/work/frozen2/outputs/sb3_mountain_car/.batches/0004.yaml

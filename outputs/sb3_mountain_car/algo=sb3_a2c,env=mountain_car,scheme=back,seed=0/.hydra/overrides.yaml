@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=sb3_a2c
+- scheme=back
+- seed=0
+- batch_size=5

@@ -1,0 +1,5 @@
+- env=mountain_car
+- algo=sb3_a2c
+- scheme=pbrs
+- seed=7
+- batch_size=5
