@@ -69,11 +69,11 @@ def bench_mountain_car(quick: bool) -> list[tuple[str, float, str, float]]:
     env, algo = MountainCarConfig(), AcNNConfig()
     ac_nn.train(env, "back", algo, 0, 1)  # compile the Adam kernel, warm torch up
     plain, _ = steps_per_second(ac_nn.train_reference, env, "back", algo, 0, 1)
-    sb3 = sb3_a2c_steps_per_second(1000 if quick else 3000)
+    sb3 = sb3_a2c_steps_per_second(1000 if quick else 10000)
     rows = [("mountain car, plain single-agent loop", plain, "-", 1.0)]
     if sb3 is not None:
         rows.append(("mountain car, SB3 A2C (n_steps=5)", sb3, "plain single-agent loop", sb3 / plain))
-        shaped = sb3_a2c_steps_per_second(1000 if quick else 3000, shaped=True)
+        shaped = sb3_a2c_steps_per_second(1000 if quick else 10000, shaped=True)
         rows.append(("mountain car, SB3 A2C + LookBackAdvice wrapper", shaped, "SB3 A2C", shaped / sb3))
     for n in (1, 10) if quick else (1, 10, 40, 100):
         members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
