@@ -59,3 +59,11 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
     delta = shaped + gamma * v_next - v_s
     target = delta + phi_sa if scheme == AHEAD else delta
     return shaped, delta, target
+
+
+def shaped_reward(scheme, r, gamma, terminated, phi_s=0.0, phi_next=0.0, phi_sa=0.0, phi_prev_sa=0.0):
+    """r + F alone, by ``shaped_td``'s own arithmetic (in plain Python): what a reward wrapper adds.
+
+    For ``none``, ``pbrs`` and ``back``; look-ahead's F needs phi(s',a'), which no wrapper has.
+    """
+    return shaped_td.py_func(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, 0.0, phi_prev_sa, 0.0, 0.0)[0]

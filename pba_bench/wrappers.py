@@ -10,8 +10,8 @@ wrappers keep the innermost, i.e. the env's):
 * ``LookBackAdvice`` (look-back PBA, eq. 2): F = phi(s,a) - phi(s_-1,a_-1)/gamma, with
   phi(s_-1,a_-1) = 0 at an episode's first step.
 
-These are the same terms, in the same floating-point order, as the trainers' ``shaping.shaped_td``
-(tested step by step). Any learner may use them unchanged: PBRS keeps the optimal policy (Ng et
+The terms come from the trainers' own rule (``shaping.shaped_reward``, i.e. ``shaped_td``), so
+the wrappers and the trainers give the same reward bit for bit (tested step by step). Any learner may use them unchanged: PBRS keeps the optimal policy (Ng et
 al.), and look-back PBA needs no correction in the learner (Prop. 3).
 
 Look-ahead PBA cannot be a reward wrapper. Its F_t = gamma*phi(s',a') - phi(s,a) needs a', the
@@ -31,6 +31,7 @@ from collections.abc import Callable
 import gymnasium as gym
 from gymnasium.error import ResetNeeded
 
+from pba_bench import shaping
 from pba_bench.potentials import Potential
 
 
@@ -67,9 +68,10 @@ class PotentialShaping(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise ResetNeeded("PotentialShaping: call reset() before step()")
         obs, reward, terminated, truncated, info = self.env.step(action)
         phi_next = 0.0 if terminated else self.potential(obs, info)
-        shaping = self.gamma * phi_next - self._phi
+        shaped = shaping.shaped_reward(shaping.PBRS, reward, self.gamma, terminated, phi_s=self._phi,
+                                       phi_next=phi_next)
         self._phi = None if terminated or truncated else phi_next
-        return obs, reward + shaping, terminated, truncated, {"env_reward": reward, **info}
+        return obs, shaped, terminated, truncated, {"env_reward": reward, **info}
 
 
 class LookBackAdvice(gym.Wrapper, gym.utils.RecordConstructorArgs):
@@ -93,7 +95,8 @@ class LookBackAdvice(gym.Wrapper, gym.utils.RecordConstructorArgs):
             raise ResetNeeded("LookBackAdvice: call reset() before step()")
         phi_sa = self.advice(self._obs, self._info, action)
         obs, reward, terminated, truncated, info = self.env.step(action)
-        shaping = phi_sa - self._phi_prev / self.gamma
+        shaped = shaping.shaped_reward(shaping.BACK, reward, self.gamma, terminated, phi_sa=phi_sa,
+                                       phi_prev_sa=self._phi_prev)
         self._phi_prev = phi_sa
         self._obs, self._info = (None, None) if terminated or truncated else (obs, info)
-        return obs, reward + shaping, terminated, truncated, {"env_reward": reward, **info}
+        return obs, shaped, terminated, truncated, {"env_reward": reward, **info}
