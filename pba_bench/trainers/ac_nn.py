@@ -35,7 +35,7 @@ from torch import nn
 from pba_bench import potentials, shaping
 from pba_bench.config import AcNNConfig, MountainCarConfig
 from pba_bench.envs import mountain_car as mc
-from pba_bench.trainers.result import RunResult
+from pba_bench.trainers.result import MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
 
 NOISE_BLOCK = 1024
 SIGMA_FLOOR = 1e-5
@@ -229,11 +229,6 @@ def _sample(mean: torch.Tensor, std: torch.Tensor, noise: Noise, agents: np.ndar
     return out
 
 
-def _empty_curve() -> dict[str, list]:
-    return {k: [] for k in ("env_return", "shaped_return", "length", "reached_goal", "max_position",
-                            "mean_abs_action")}
-
-
 def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
                 on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
@@ -261,7 +256,7 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
     active = np.ones(n, dtype=bool)
     status = ["ok"] * n
     done_episodes = np.zeros(n, dtype=np.int64)
-    curves = [_empty_curve() for _ in members]
+    curves = [empty_curve(MOUNTAIN_CAR_COLUMNS) for _ in members]
     ep_ret, ep_shaped, ep_max_pos, ep_abs_a = np.zeros(n), np.zeros(n), np.full(n, -np.inf), np.zeros(n)
     cars.reset(everyone)
     obs = cars.observe()
@@ -352,8 +347,7 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
 
     results = []
     for i, c in enumerate(curves):
-        curve = {k: np.asarray(v, dtype=np.bool_ if k == "reached_goal" else
-                              (np.int64 if k == "length" else np.float64)) for k, v in c.items()}
+        curve = curve_arrays(c)
         results.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=status[i],
                                  params={"flat": params.flat[params.agent_of == i].clone()}))
     return results
@@ -396,7 +390,7 @@ def train_reference(env: MountainCarConfig, scheme: potentials.Scheme | str, alg
             std = nn.functional.softplus(head[1]) + SIGMA_FLOOR
             return float(head[0] + std * float(noise.standard_normal()))
 
-    curve = _empty_curve()
+    curve = empty_curve(MOUNTAIN_CAR_COLUMNS)
     obs, info = gym_env.reset(seed=seed)
     for _ in range(episodes):
         a = sample(obs)
@@ -440,5 +434,5 @@ def train_reference(env: MountainCarConfig, scheme: potentials.Scheme | str, alg
         for k, val in zip(curve, (ret, shaped_ret, t, bool(term), max_pos, abs_a / t)):
             curve[k].append(val)
         obs, info = gym_env.reset()
-    out = {k: np.asarray(v) for k, v in curve.items()}
+    out = curve_arrays(curve)
     return RunResult(curve=out, env_steps=int(out["length"].sum()))

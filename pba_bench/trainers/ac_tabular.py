@@ -29,7 +29,7 @@ import numpy as np
 from pba_bench import potentials, shaping
 from pba_bench.config import AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers.result import RunResult
+from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
@@ -91,15 +91,6 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
         reached[ep] = terminated
 
 
-def _empty_curve(episodes: int) -> dict[str, np.ndarray]:
-    return {
-        "env_return": np.zeros(episodes),
-        "shaped_return": np.zeros(episodes),
-        "length": np.zeros(episodes, dtype=np.int64),
-        "reached_goal": np.zeros(episodes, dtype=np.bool_),
-    }
-
-
 def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train tabular AC-PBA (compiled) for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
@@ -111,7 +102,7 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabula
     theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     V = np.zeros(pj.N_STATES)
     phi_s, phi_sa = potentials.puddle_jump_tables(scheme.potential, env.alias)
-    curve = _empty_curve(episodes)
+    curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
@@ -147,7 +138,7 @@ def train_reference(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo
     sample = sample_action.py_func
     update = actor_critic_update.py_func
     rule = shaping.shaped_td.py_func
-    curve = _empty_curve(episodes)
+    curve = zero_curve(episodes)
     for ep in range(episodes):
         o, info = gym_env.reset()
         s = pj.state_index(*info["state"])

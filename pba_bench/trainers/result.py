@@ -7,6 +7,29 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+# curve.csv columns after ``episode``: every env's, then mountain car's motion diagnostics.
+CURVE_COLUMNS = ("env_return", "shaped_return", "length", "reached_goal")
+MOUNTAIN_CAR_COLUMNS = CURVE_COLUMNS + ("max_position", "mean_abs_action")
+
+
+_DTYPES = {"reached_goal": np.bool_, "length": np.int64}  # every other column is float64
+
+
+def zero_curve(episodes: int) -> dict[str, np.ndarray]:
+    """Preallocated ``CURVE_COLUMNS`` arrays of ``episodes`` rows, for loops that fill them in place."""
+    return {k: np.zeros(episodes, dtype=_DTYPES.get(k, np.float64)) for k in CURVE_COLUMNS}
+
+
+def empty_curve(columns: tuple[str, ...]) -> dict[str, list]:
+    """One empty list per column, for trainers that append a row per finished episode."""
+    return {k: [] for k in columns}
+
+
+def curve_arrays(lists: dict[str, list]) -> dict[str, np.ndarray]:
+    """Per-column lists -> the curve's arrays, with the same dtypes as ``zero_curve``."""
+    return {k: np.asarray(v, dtype=_DTYPES.get(k, np.float64)) for k, v in lists.items()}
+
+
 @dataclass
 class RunResult:
     """Per-episode curve columns (in file order), env steps taken, final parameters and a status.

@@ -18,7 +18,7 @@ import numpy as np
 from pba_bench import potentials
 from pba_bench.config import Sb3Config
 from pba_bench.envs import mountain_car as mc
-from pba_bench.trainers.result import RunResult
+from pba_bench.trainers.result import CURVE_COLUMNS, MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
 
 ALGOS = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}
@@ -30,9 +30,7 @@ class EpisodeRecorder(gym.Wrapper):
     def __init__(self, env: gym.Env, mountain_car: bool):
         super().__init__(env)
         self.mountain_car = mountain_car
-        self.curve: dict[str, list] = {k: [] for k in ("env_return", "shaped_return", "length", "reached_goal")}
-        if mountain_car:
-            self.curve.update(max_position=[], mean_abs_action=[])
+        self.curve = empty_curve(MOUNTAIN_CAR_COLUMNS if mountain_car else CURVE_COLUMNS)
         self._ep = None
 
     def reset(self, **kwargs):
@@ -116,6 +114,5 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
         model.learn(total_timesteps=episodes * env.max_episode_steps + 1, callback=StopAfterEpisodes())
     finally:
         torch.set_num_threads(threads)
-    curve = {k: np.asarray(v, dtype=np.bool_ if k == "reached_goal" else (np.int64 if k == "length" else np.float64))
-             for k, v in recorder.curve.items()}
+    curve = curve_arrays(recorder.curve)
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()))

@@ -20,7 +20,7 @@ import numpy as np
 from pba_bench import potentials, shaping
 from pba_bench.config import ConfigError, PuddleJumpConfig, SoftQConfig
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers.result import RunResult
+from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100
@@ -102,8 +102,7 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQCon
     size = episodes * env.max_episode_steps if record else 0
     trace_o, trace_a = np.zeros(size, np.int64), np.zeros(size, np.int64)
     trace_dq = np.zeros(size)
-    curve = {"env_return": np.zeros(episodes), "shaped_return": np.zeros(episodes),
-             "length": np.zeros(episodes, np.int64), "reached_goal": np.zeros(episodes, np.bool_)}
+    curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     k = 0
     for first in range(0, episodes, chunk):
