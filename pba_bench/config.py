@@ -85,6 +85,8 @@ class Sb3Config:
     hyperparams: dict[str, Any] = field(default_factory=dict)  # more SB3 constructor arguments
 
 
+SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
+
 TASKS = ("train", "soft_q_equivalence", "exact")
 
 
@@ -235,7 +237,7 @@ def _validate_sb3(cfg: DictConfig) -> None:
                  f"0.1 for algo={algo} (it trains gymnasium's MountainCarContinuous-v0 as it is)")
     import stable_baselines3
 
-    cls = getattr(stable_baselines3, {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}[algo])
+    cls = getattr(stable_baselines3, SB3_CLASSES[algo])
     hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
     reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
     _require(not reserved, f"algo.hyperparams.{reserved[0] if reserved else ''}", "set",

@@ -24,6 +24,7 @@ from pba_bench.config import ConfigError
 
 STATE_SCHEMES = ("pbrs",)
 ACTION_SCHEMES = ("ahead", "back")
+SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)"}  # how each kind is called
 
 
 class PotentialError(ValueError):
@@ -72,9 +73,9 @@ class Potential:
         try:
             return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
         except Exception as exc:  # the user's function failed: say where, keep the cause chained
-            call = "(obs, info)" if self.kind == "state" else "(obs, action, info)"
+            where = f"obs={obs!r}" + ("" if action is None else f", action={action!r}")
             raise PotentialError(f"potential {self.label} raised {type(exc).__name__}: {exc} when called as "
-                                 f"{call} with obs={obs!r}" + ("" if action is None else f", action={action!r}")) from exc
+                                 f"{SIGNATURES[self.kind]} with {where}") from exc
 
     def __call__(self, obs, info, action=None) -> float:
         """phi(obs, info) or phi(obs, action, info) as a float; ``PotentialError`` unless finite scalar."""
@@ -123,7 +124,7 @@ def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme
     except Exception as exc:  # ImportError, AttributeError, ValueError: all mean "cannot find it"
         raise ConfigError(f"{key}={path} cannot be imported ({type(exc).__name__}: "
                           f"{str(exc).splitlines()[0]}); expected pkg.module:function") from None
-    expected = "(obs, info)" if kind == "state" else "(obs, action, info)"
+    expected = SIGNATURES[kind]
     positional = (None, None) if kind == "state" else (None, None, None)
     try:
         inspect.signature(fn).bind(*positional, **kwargs)

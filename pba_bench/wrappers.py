@@ -11,8 +11,9 @@ wrappers keep the innermost, i.e. the env's):
   phi(s_-1,a_-1) = 0 at an episode's first step.
 
 The terms come from the trainers' own rule (``shaping.shaped_reward``, i.e. ``shaped_td``), so
-the wrappers and the trainers give the same reward bit for bit (tested step by step). Any learner may use them unchanged: PBRS keeps the optimal policy (Ng et
-al.), and look-back PBA needs no correction in the learner (Prop. 3).
+the wrappers and the trainers give the same reward bit for bit (tested step by step). Any
+learner may use them unchanged: PBRS keeps the optimal policy (Ng et al.), and look-back PBA
+needs no correction in the learner (Prop. 3).
 
 Look-ahead PBA cannot be a reward wrapper. Its F_t = gamma*phi(s',a') - phi(s,a) needs a', the
 action the agent will take at s', which is chosen only after the wrapper has returned r_t; and

@@ -16,13 +16,10 @@ import gymnasium as gym
 import numpy as np
 
 from pba_bench import potentials
-from pba_bench.config import Sb3Config
+from pba_bench.config import SB3_CLASSES, Sb3Config
 from pba_bench.envs import mountain_car as mc
 from pba_bench.trainers.result import CURVE_COLUMNS, MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
-
-ALGOS = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}
-
 
 class EpisodeRecorder(gym.Wrapper):
     """Outermost wrapper: one curve row per finished episode (env return from ``info["env_reward"]``)."""
@@ -106,7 +103,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
                 on_progress(done)
             return done < episodes
 
-    cls = getattr(stable_baselines3, ALGOS[algo.name])
+    cls = getattr(stable_baselines3, SB3_CLASSES[algo.name])
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
