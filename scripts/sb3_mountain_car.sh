@@ -2,7 +2,7 @@
 # Does the paper's mountain-car result hold for a standard library's learner? Stable-Baselines3 A2C
 # (its defaults) on gymnasium's MountainCarContinuous-v0 x {none, pbrs, back} x 10 seeds x 250
 # episodes, shaped by pba_bench.wrappers with the paper's potentials. Both cores; outside
-# reproduce_paper.sh (about an hour: SB3 runs ~1,000 env steps/s per core). Resumes if interrupted.
+# reproduce_paper.sh (recorded: 88 minutes, on cores shared with other work). Resumes if interrupted.
 #   bash scripts/sb3_mountain_car.sh
 set -euo pipefail
 cd "$(dirname "$0")/.."
