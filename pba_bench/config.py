@@ -193,18 +193,22 @@ def upgrade_recorded(cfg: DictConfig) -> DictConfig:
     """A run's recorded config.yaml in today's form (for ``pba-bench-rerun`` of older results).
 
     Runs recorded before potentials were configurable (up to commit f1ca013) kept the gridworld's
-    potential parameters in ``env.u0/u1/advice_high`` and had no ``scheme.potential``: they move
-    to ``scheme.potential_kwargs`` and the paper's function. The numbers they give are unchanged.
+    potential parameters in ``env.u0/u1/advice_high`` and had no ``scheme.potential``: they become
+    the paper's function and, where they differ from its defaults, ``scheme.potential_kwargs`` —
+    so an old run reads exactly like one recorded today (a resumed sweep sees no mismatch). The
+    numbers they give are unchanged.
     """
+    import inspect
+
     from pba_bench import potentials
 
     if "potential" in cfg.scheme:
         return cfg
     legacy = {k: cfg.env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in cfg.env}
-    if cfg.scheme.name == "pbrs":
-        legacy.pop("advice_high", None)
-    cfg.scheme.potential = potentials.default_path(cfg.env.name, cfg.scheme.name)
-    cfg.scheme.potential_kwargs = legacy if cfg.scheme.potential else {}
+    potential = potentials.for_scheme(cfg.scheme.name, cfg.env.name)
+    cfg.scheme.potential = potential.path if potential else None
+    defaults = {k: p.default for k, p in inspect.signature(potential.fn).parameters.items()} if potential else {}
+    cfg.scheme.potential_kwargs = {k: v for k, v in legacy.items() if k in defaults and v != defaults[k]}
     return cfg
 
 
