@@ -109,7 +109,8 @@ def test_a_key_that_follows_from_the_scheme_is_not_a_group(tmp_path):
         cfg.scheme.potential = None if scheme == "none" else "pkg:phi"
         OmegaConf.save(cfg, run / "config.yaml")
     report([tmp_path], tmp_path)
-    assert list(pd.read_csv(tmp_path / "convergence_table.csv").columns[:1]) == ["scheme.name"]
+    columns = list(pd.read_csv(tmp_path / "convergence_table.csv").columns)
+    assert "scheme.name" in columns and "scheme.potential" not in columns
 
 
 def test_several_folders_merge_and_mixed_envs_are_reported_apart(tmp_path):

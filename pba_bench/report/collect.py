@@ -40,9 +40,9 @@ def group_keys(runs: pd.DataFrame) -> list[str]:
     text = runs[config_cols].astype(str)
     keys: list[str] = []
     for c in config_cols:
-        if c in NON_GROUP_KEYS or text[c].nunique() <= 1:
+        if c in NON_GROUP_KEYS or text[c].nunique(dropna=False) <= 1:
             continue
-        if keys and text.groupby(keys)[c].nunique().max() == 1:
+        if keys and text.groupby(keys, dropna=False)[c].nunique(dropna=False).max() == 1:
             continue
         keys.append(c)
     return keys
