@@ -43,6 +43,21 @@ def test_mountain_car_vectorized_call_equals_single_calls():
     assert set(np.unique(advice)) == {0.0, 1.0} and (advice[:50] == 0).all()
 
 
+def test_a_vectorized_potential_is_called_once_for_all_rows():
+    calls = []
+
+    @potentials.vectorized
+    def counted(obs, info):
+        calls.append(len(obs))
+        return pp.mountain_car_pbrs(obs, info)
+
+    Potential("p", "state", counted).many(np.zeros((7, 2)), None, {})
+    assert calls == [7]
+    calls.clear()
+    Potential("p", "state", lambda obs, info: counted(obs[None], info)[0]).many(np.zeros((7, 2)), None, {})
+    assert calls == [1] * 7  # an unmarked function: one call per row
+
+
 def test_batched_trainer_gives_the_same_run_with_or_without_the_vectorized_path():
     from pba_bench.trainers import ac_nn
 

@@ -90,8 +90,11 @@ def test_wrappers_pass_gymnasiums_env_checker(scheme, env_id, env_name):
 
 
 def test_pbrs_terms_by_hand_and_zero_terminal_potential():
-    env = PotentialShaping(gym.make("pba_bench/PuddleJump-v0", p_jump=1.0).unwrapped,
-                           lambda obs, info: 10.0 + info["state"][0], gamma=0.5)
+    def phi(obs, info):
+        assert info["state"] != (9, 9), "a potential is never evaluated at the terminal goal"
+        return 10.0 + info["state"][0]
+
+    env = PotentialShaping(gym.make("pba_bench/PuddleJump-v0", p_jump=1.0).unwrapped, phi, gamma=0.5)
     env.reset(options={"state": (9, 8)})
     _, r, terminated, _, info = env.step(0)  # up from (9,8) reaches the goal (9,9): phi(goal) = 0
     assert terminated and r == info["env_reward"] + (0.5 * 0.0 - 19.0)
