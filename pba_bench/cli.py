@@ -125,13 +125,16 @@ def one_line_error(exc: BaseException) -> str:
         group, _, choice = exc.missing_cfg_file.rpartition("/")
         allowed = sorted(o for o in exc.options if not o.endswith("_schema"))
         return f"{group}={choice} is not a known choice; allowed: {', '.join(allowed)}"
-    text = str(exc).strip().splitlines()[0] if str(exc).strip() else type(exc).__name__
+    lines = str(exc).strip().splitlines() or [type(exc).__name__]
+    text = lines[0]
+    # Hydra's fix for a new key ("To append to your config use +key=value") is worth the line.
+    hint = next((f"; {line.strip()}" for line in lines[1:] if line.startswith("To append")), "")
     cause = exc.__cause__
     if isinstance(cause, OmegaConfBaseException):
         detail = str(cause).strip().splitlines()[0]
         key = getattr(cause, "full_key", None)
-        return f"{text}: {detail}" + (f" (key: {key})" if key else "")
-    return text
+        return f"{text}: {detail}" + (f" (key: {key})" if key else "") + hint
+    return text + hint
 
 
 THREAD_VARS = ("OMP_NUM_THREADS", "MKL_NUM_THREADS", "OPENBLAS_NUM_THREADS", "NUMBA_NUM_THREADS")

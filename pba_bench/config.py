@@ -244,8 +244,9 @@ def _validate_sb3(cfg: DictConfig) -> None:
     cls = getattr(stable_baselines3, SB3_CLASSES[algo])
     hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
     reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
-    _require(not reserved, f"algo.hyperparams.{reserved[0] if reserved else ''}", "set",
-             "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
+    if reserved:
+        _require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
+                 "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
     try:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
     except TypeError as exc:

@@ -13,6 +13,7 @@ from __future__ import annotations
 
 import functools
 import inspect
+import logging
 import math
 from collections.abc import Callable
 from dataclasses import dataclass, field
@@ -119,11 +120,15 @@ def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme
     from hydra.utils import get_method
 
     kwargs = dict(kwargs or {})
+    hydra_log = logging.getLogger("hydra.utils")
+    hydra_log.disabled = True  # get_method logs each failure; the ConfigError below is the one line
     try:
         fn = get_method(path.replace(":", "."))
     except Exception as exc:  # ImportError, AttributeError, ValueError: all mean "cannot find it"
         raise ConfigError(f"{key}={path} cannot be imported ({type(exc).__name__}: "
                           f"{str(exc).splitlines()[0]}); expected pkg.module:function") from None
+    finally:
+        hydra_log.disabled = False
     expected = SIGNATURES[kind]
     positional = (None, None) if kind == "state" else (None, None, None)
     try:

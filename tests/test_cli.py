@@ -86,6 +86,12 @@ def test_multirun_of_four(tmp_path):
     (["scheme.potential=pba_bench.paper_potentials:puddle_jump_pbrs"],
      "scheme.potential=pba_bench.paper_potentials:puddle_jump_pbrs"),
     (["+scheme.potential_kwargs.bogus=1"], "scheme.potential=pba_bench.paper_potentials:puddle_jump_pba"),
+    (["scheme.potential=math:pi"], "scheme.potential=math:pi"),  # not callable
+    (["scheme.potential_kwargs.u1=0.2"], "use +scheme.potential_kwargs.u1=0.2"),  # a new dict key needs +
+    (["algo=sb3_a2c", "scheme=ahead"], "scheme=ahead"),
+    (["algo=sb3_a2c", "+algo.hyperparams.seed=3"], "algo.hyperparams.seed=3"),
+    (["algo=sb3_a2c", "+algo.hyperparams.n_step=3"], "n_step"),
+    (["algo=sb3_a2c", "env=mountain_car", "env.action_cost=1.0"], "env.action_cost=1.0"),
     (["seed=1.5"], "seed=1.5"),
     (["seed=abc"], "seed=abc"),
     (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
@@ -108,6 +114,7 @@ def test_bad_input_is_one_line_before_training(tmp_path, args, key):
     lines = proc.stderr.strip().splitlines()
     assert len(lines) == 1 and key in lines[0], proc.stderr
     assert "Traceback" not in proc.stderr
+    assert not proc.stdout.strip(), proc.stdout  # and no other error line on stdout (e.g. from a logger)
     assert not list(tmp_path.rglob("curve.csv"))  # nothing trained, not even the valid p_jump=0.1
 
 
