@@ -1,5 +1,6 @@
-"""pba-bench: potential-based reward shaping and advice for stochastic policy learning."""
+"""pba-bench: potential-based reward shaping and advice for stochastic policy learning.
 
-from pba_bench import envs  # noqa: F401  (registers the gymnasium envs)
+Importing the package loads nothing heavy; ``pba_bench.envs`` registers the gymnasium envs.
+"""
 
 __version__ = "0.1.0"

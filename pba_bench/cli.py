@@ -5,27 +5,30 @@ The Hydra task function is a thin layer over ``pba_bench.runner.run``.
 
 from __future__ import annotations
 
+import contextlib
 import os
 import re
 import sys
+from collections.abc import Iterator
 from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
 from hydra.errors import HydraException, MissingConfigException
 from hydra.types import RunMode
-from omegaconf import DictConfig
+from hydra.core.plugins import Plugins
+from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
+from tqdm import tqdm
 
+from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
 from pba_bench import config as config_mod
 from pba_bench import runner
-from pba_bench.exact import SingularPolicyError
-from pba_bench.potentials import PotentialError
-from pba_bench.sweep import SweepMismatchError
+from pba_bench.errors import ConfigError, PbaBenchError
+from pba_bench.sweeper import SWEEP_SIZE_ENV
 
 _INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
 RANGE_KEYS = ("seed",)  # integer keys whose values may be written as inclusive ranges a-b
-SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set by the sweeper so each job can print [k/N]
 
 
 def config_dir() -> str:
@@ -54,7 +57,7 @@ def rewrite_ranges(argv: list[str]) -> list[str]:
                     continue
                 lo, hi = int(m.group(1)), int(m.group(2))
                 if lo > hi:
-                    raise config_mod.ConfigError(f"{key}={value} is not allowed: a range a-b needs a <= b")
+                    raise ConfigError(f"{key}={value} is not allowed: a range a-b needs a <= b")
                 items.extend(str(i) for i in range(lo, hi + 1))
             arg = f"{key}={','.join(items)}"
         out.append(arg)
@@ -74,37 +77,44 @@ def _progress_name(cfg: DictConfig) -> str:
 
 def task(cfg: DictConfig) -> dict:
     """Hydra task: train one run into Hydra's output directory and print a one-line summary."""
-    from tqdm import tqdm
-
     hc = HydraConfig.get()
     if cfg.batch_spec:
         return _run_packed(cfg.batch_spec)
     run_dir = Path(hc.runtime.output_dir)
     show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
-    try:
+    with one_line_errors():
         config_mod.validate(cfg)
         # disable=None: tqdm shows the bar only on a terminal.
         with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
                   file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
             summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
-    except (config_mod.ConfigError, SingularPolicyError, PotentialError) as exc:
-        # SystemExit passes Hydra's job wrapper untouched, so the user sees only this line.
-        _exit_with_error(str(exc))
     print(f"{_progress_name(cfg)}: {runner.one_line(summary)}", flush=True)
     if hc.mode == RunMode.RUN:
         print(f"  run directory: {run_dir}", flush=True)
     return summary
 
 
-def _exit_with_error(message: str) -> None:
+@contextlib.contextmanager
+def one_line_errors() -> Iterator[None]:
+    """Turn a ``PbaBenchError`` or a Hydra/OmegaConf config error into one line on stderr, exit 2.
+
+    Used around the whole app and inside the task function: there, SystemExit passes Hydra's job
+    wrapper untouched, so the user sees only this line.
+    """
+    try:
+        yield
+    except PbaBenchError as exc:
+        message = str(exc)
+    except (HydraException, OmegaConfBaseException) as exc:
+        message = one_line_error(exc)
+    else:
+        return
     print(f"pba-bench: error: {message}", file=sys.stderr)
     sys.exit(2)
 
 
 def _run_packed(spec_path: str) -> list[dict]:
     """A packed job: train the runs its spec lists, printing ``[k/N] run: summary`` for each."""
-    from omegaconf import OmegaConf
-
     spec = OmegaConf.load(spec_path)
     members = [(OmegaConf.create(OmegaConf.to_container(m.config)), Path(m.run_dir), list(m.overrides))
                for m in spec.members]
@@ -113,10 +123,8 @@ def _run_packed(spec_path: str) -> list[dict]:
         m = spec.members[i]
         print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary)}", flush=True)
 
-    try:
+    with one_line_errors():
         return runner.run_batch(members, announce)
-    except (config_mod.ConfigError, PotentialError) as exc:
-        _exit_with_error(str(exc))
 
 
 def one_line_error(exc: BaseException) -> str:
@@ -151,33 +159,21 @@ def pin_threads_for_launcher(argv: list[str]) -> None:
             os.environ.setdefault(var, "1")
 
 
-def _register_sweeper() -> None:
-    # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
-    # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
-    from hydra.core.plugins import Plugins
-
-    from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
-
-    Plugins.instance().register(PbaSweeper)
-
-
 def main(argv: list[str] | None = None) -> None:
     """``pba-bench [overrides...]``: the Hydra app, with clean one-line errors for bad input."""
     argv = list(sys.argv[1:] if argv is None else argv)
     config_mod.register_configs()
-    _register_sweeper()
+    # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
+    # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
+    Plugins.instance().register(PbaSweeper)
     # Let Hydra raise instead of printing stripped tracebacks, so that every config mistake,
     # whether Hydra or we catch it, reaches the user as one line.
     os.environ["HYDRA_FULL_ERROR"] = "1"
-    try:
+    with one_line_errors():
         argv = rewrite_ranges(argv)
         pin_threads_for_launcher(argv)
         sys.argv = [sys.argv[0] if sys.argv else "pba-bench", *argv]
         hydra.main(config_path=config_dir(), config_name="config", version_base="1.3")(task)()
-    except (config_mod.ConfigError, SweepMismatchError) as exc:
-        _exit_with_error(str(exc))
-    except (HydraException, OmegaConfBaseException) as exc:
-        _exit_with_error(one_line_error(exc))
 
 
 if __name__ == "__main__":

@@ -2,7 +2,11 @@
 
 Each YAML file in ``conf/<group>/`` names its schema in its defaults list, so Hydra type-checks
 it; ``validate`` then checks ranges and cross-group compatibility and raises ``ConfigError``
-with one line naming the key, the value and what is allowed.
+with one line naming the key, the value and what is allowed. Turning a valid config into
+objects, and reading recorded configs, is ``pba_bench.build``'s job.
+
+A key added later must have a schema default that reproduces the behaviour from before it
+existed: recorded configs that lack it are read with that default (``build.upgrade_recorded``).
 """
 
 from __future__ import annotations
@@ -12,9 +16,8 @@ from typing import Any
 
 from omegaconf import MISSING, DictConfig, OmegaConf
 
-
-class ConfigError(ValueError):
-    """A config value is out of range or incompatible; the message is one line for the user."""
+from pba_bench import potentials
+from pba_bench.errors import ConfigError
 
 
 @dataclass
@@ -171,7 +174,7 @@ def validate(cfg: DictConfig) -> None:
         _require(1 <= e.converge_min_successes <= e.converge_window, "env.converge_min_successes",
                  e.converge_min_successes, f"an integer in [1, env.converge_window={e.converge_window}]")
     _require(cfg.task != "exact" or env == "puddle_jump", "env", env, "puddle_jump for experiment=exact")
-    scheme_object(cfg)  # imports and checks scheme.potential
+    potentials.from_config(cfg.scheme, env)  # imports and checks scheme.potential
     _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence",
              "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "0 (a non-zero terminal potential is only for experiment=soft_q_equivalence)")
@@ -184,49 +187,6 @@ def validate(cfg: DictConfig) -> None:
                  "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
         _require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction,
                  "a fraction in (0, 1]")
-
-
-LEGACY_POTENTIAL_KEYS = ("u0", "u1", "advice_high")
-
-
-def upgrade_recorded(cfg: DictConfig) -> DictConfig:
-    """A run's recorded config.yaml in today's form (for ``pba-bench-rerun`` of older results).
-
-    Runs recorded before potentials were configurable (up to commit f1ca013) kept the gridworld's
-    potential parameters in ``env.u0/u1/advice_high`` and had no ``scheme.potential``: they become
-    the paper's function and, where they differ from its defaults, ``scheme.potential_kwargs`` —
-    so an old run reads exactly like one recorded today (a resumed sweep sees no mismatch). The
-    numbers they give are unchanged.
-    """
-    import inspect
-
-    from pba_bench import potentials
-
-    if "potential" in cfg.scheme:
-        return cfg
-    legacy = {k: cfg.env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in cfg.env}
-    potential = potentials.for_scheme(cfg.scheme.name, cfg.env.name)
-    cfg.scheme.potential = potential.path if potential else None
-    defaults = {k: p.default for k, p in inspect.signature(potential.fn).parameters.items()} if potential else {}
-    cfg.scheme.potential_kwargs = {k: v for k, v in legacy.items() if k in defaults and v != defaults[k]}
-    return cfg
-
-
-def scheme_object(cfg: DictConfig):
-    """The ``potentials.Scheme`` (name and resolved potential) of a composed config.
-
-    ``ConfigError`` naming ``scheme.potential`` if the function cannot be imported or called.
-    """
-    from pba_bench import potentials
-
-    scheme = cfg.scheme
-    if scheme.name != "none" and not scheme.get("potential"):
-        raise ConfigError(f"scheme.potential={scheme.get('potential')} is not allowed: scheme={scheme.name} "
-                          "needs a potential, pkg.module:function")
-    kwargs = scheme.get("potential_kwargs")
-    kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
-    return potentials.Scheme(scheme.name, potentials.for_scheme(scheme.name, cfg.env.name, scheme.get("potential"),
-                                                                kwargs))
 
 
 def _validate_sb3(cfg: DictConfig) -> None:
@@ -251,12 +211,3 @@ def _validate_sb3(cfg: DictConfig) -> None:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
     except TypeError as exc:
         raise ConfigError(f"algo.hyperparams={hyper} is not allowed: {cls.__name__} says {exc}") from None
-
-
-def to_objects(cfg: DictConfig) -> tuple[Any, Any, Any]:
-    """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a composed config."""
-    env = ENV_SCHEMAS[cfg.env.name](**OmegaConf.to_container(cfg.env, resolve=True))
-    algo = ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
-    if hasattr(algo, "hidden"):
-        algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
-    return env, scheme_object(cfg), algo

@@ -11,9 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-
-class SingularPolicyError(ValueError):
-    """Policy evaluation has no unique solution: some state never reaches a terminal state."""
+from pba_bench.errors import SingularPolicyError
 
 
 @dataclass(frozen=True)
@@ -262,7 +260,7 @@ def lookback_gap_terms(model, theta: np.ndarray, phi_sa: np.ndarray, eps: float 
     Returns (sum_s d(s) grad f(s), grad E[phi(s_T-1, a_T-1)]). The first is the state-only critic
     treating f(s) = E[phi(s_-1,a_-1)|s] as if it did not depend on the policy; the second is the
     potential of the last action before termination, which no later -phi/gamma cancels. Derived
-    in the README ("Look-back PBA and the true gradient") and pinned in tests/test_exact.py.
+    in docs/theory.md ("Look-back PBA and the true gradient") and pinned in tests/test_exact.py.
     """
     phi = phi_sa.copy()
     phi[list(model.terminal)] = 0.0

@@ -11,7 +11,6 @@ naming the potential, the state and the value.
 
 from __future__ import annotations
 
-import functools
 import inspect
 import logging
 import math
@@ -20,16 +19,14 @@ from dataclasses import dataclass, field
 from typing import Any
 
 import numpy as np
+from hydra.utils import get_method
+from omegaconf import DictConfig, OmegaConf
 
-from pba_bench.config import ConfigError
+from pba_bench.errors import ConfigError, PotentialError
 
 STATE_SCHEMES = ("pbrs",)
 ACTION_SCHEMES = ("ahead", "back")
 SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)"}  # how each kind is called
-
-
-class PotentialError(ValueError):
-    """A potential returned something other than one finite number."""
 
 
 def vectorized(fn: Callable) -> Callable:
@@ -117,8 +114,6 @@ class Potential:
 def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme.potential") -> Potential:
     """Import ``pkg.module:function`` (or ``pkg.module.function``) and check it takes the arguments
     of a ``kind`` potential ("state" or "action") plus ``kwargs``; ``ConfigError`` naming ``key``."""
-    from hydra.utils import get_method
-
     kwargs = dict(kwargs or {})
     hydra_log = logging.getLogger("hydra.utils")
     hydra_log.disabled = True  # get_method logs each failure; the ConfigError below is the one line
@@ -151,47 +146,27 @@ def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict
     return resolve(path or default_path(env_name, scheme), kind, kwargs)
 
 
-def puddle_jump_tables(potential: Potential | None, alias: bool) -> tuple[np.ndarray, np.ndarray]:
-    """Tabulate a gridworld potential over true states: (phi_s[s], phi_sa[s, a]), read-only.
-
-    The gridworld is finite and its potential depends on (obs, state[, action]) only, so one
-    call per entry here is exact and lets the compiled loops index arrays. The goal (terminal)
-    and the puddle cells (never occupied) stay 0, and are never passed to the function; the
-    other table (the one the scheme does not read) is all 0.
-    """
-    from pba_bench.envs import puddle_jump as pj
-
-    phi_s = np.zeros(pj.N_STATES)
-    phi_sa = np.zeros((pj.N_STATES, pj.N_ACTIONS))
-    obs_of = pj.observation_map(alias)
-    if potential is not None:
-        for s in range(pj.N_STATES):
-            if s == pj.GOAL_STATE or pj.cell(s)[1] == pj.PUDDLE_ROW:
-                continue
-            obs, info = np.int64(obs_of[s]), {"state": pj.cell(s)}
-            if potential.kind == "state":
-                phi_s[s] = potential(obs, info)
-            else:
-                phi_sa[s] = [potential(obs, info, a) for a in range(pj.N_ACTIONS)]
-    phi_s.flags.writeable = False
-    phi_sa.flags.writeable = False
-    return phi_s, phi_sa
-
-
-@functools.cache
-def paper_tables() -> tuple[np.ndarray, np.ndarray]:
-    """The paper's gridworld potentials with their defaults: (phi_PBRS[s], phi_PBA[s, a])."""
-    phi_s, _ = puddle_jump_tables(for_scheme("pbrs", "puddle_jump"), alias=True)
-    _, phi_sa = puddle_jump_tables(for_scheme("back", "puddle_jump"), alias=True)
-    return phi_s, phi_sa
-
-
 @dataclass(frozen=True)
 class Scheme:
     """What a trainer needs of a shaping scheme: its name and its resolved potential (None: none)."""
 
     name: str
     potential: Potential | None = None
+
+
+def from_config(scheme_cfg, env_name: str) -> Scheme:
+    """The ``Scheme`` of a composed ``scheme`` config group (name, potential, potential_kwargs).
+
+    ``ConfigError`` naming ``scheme.potential`` if a shaping scheme has none, or it cannot be
+    imported or called as its kind requires.
+    """
+    name, path = scheme_cfg.name, scheme_cfg.get("potential")
+    if name != "none" and not path:
+        raise ConfigError(f"scheme.potential={path} is not allowed: scheme={name} needs a potential, "
+                          "pkg.module:function")
+    kwargs = scheme_cfg.get("potential_kwargs")
+    kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
+    return Scheme(name, for_scheme(name, env_name, path, kwargs))
 
 
 def as_scheme(scheme: Scheme | str, env_name: str) -> Scheme:

@@ -1,19 +1,23 @@
-"""``pba-bench-rerun RUN_DIR...``: retrain committed runs from their recorded configs and check
-that each new ``curve.csv`` matches the stored one bit for bit (on the same platform)."""
+"""``pba-bench-rerun RUN_DIR... [--episodes K]``: retrain recorded runs from their ``config.yaml``
+and check that the new results match the stored ones bit for bit (on the same platform).
+
+A training run compares ``curve.csv`` (or its gzip-packed ``curve.csv.gz``); with ``--episodes K``
+only the first K episodes are retrained and compared with the stored curve's first K rows (a
+run's early episodes never depend on how many follow). An experiment run (``experiment=...``)
+compares its ``summary.json`` without the timing.
+"""
 
 from __future__ import annotations
 
 import argparse
 import gzip
 import hashlib
+import json
 import sys
 import tempfile
 from pathlib import Path
 
-from omegaconf import OmegaConf
-
-from pba_bench import config as config_mod
-from pba_bench import files, runner
+from pba_bench import build, files, runner
 
 
 def stored_curve(run_dir: Path) -> bytes | None:
@@ -25,32 +29,61 @@ def stored_curve(run_dir: Path) -> bytes | None:
     return gzip.decompress(packed.read_bytes()) if packed.is_file() else None
 
 
-def rerun(run_dir: Path) -> tuple[bool, str]:
-    """Retrain ``run_dir`` from its ``config.yaml`` in a temp folder; (match, one-line message)."""
+def _first_rows(csv: bytes, k: int) -> bytes:
+    """The header and the first ``k`` data rows of a CSV text."""
+    return b"".join(csv.splitlines(keepends=True)[:k + 1])
+
+
+def _without_timing(summary: dict) -> dict:
+    return {k: v for k, v in summary.items() if k != "timing"}
+
+
+def rerun(run_dir: Path, episodes: int | None = None) -> tuple[bool, str]:
+    """Retrain ``run_dir`` from its ``config.yaml`` in a temp folder; (match, one-line message).
+
+    ``episodes``: retrain only that many and compare the stored curve's first rows.
+    """
     config_path = run_dir / files.CONFIG
     if not config_path.is_file():
         return False, f"{run_dir}: no config.yaml to rerun from"
+    cfg, _ = build.read_recorded(config_path)
+    if cfg.task != "train":
+        stored = files.read_summary(run_dir)
+        if stored is None:
+            return False, f"{run_dir}: no summary.json to compare with"
+        with tempfile.TemporaryDirectory() as tmp:
+            got = runner.run(cfg, Path(tmp))
+        if _without_timing(json.loads(json.dumps(got))) == _without_timing(stored):
+            return True, f"{run_dir}: summary.json matches (timing aside)"
+        return False, f"{run_dir}: summary.json DIFFERS from the stored one"
     expected = stored_curve(run_dir)
     if expected is None:
         return False, f"{run_dir}: no curve.csv to compare with"
-    cfg = config_mod.upgrade_recorded(OmegaConf.load(config_path))
+    if episodes is not None:
+        cfg.episodes = min(episodes, int(cfg.episodes))
+        expected = _first_rows(expected, int(cfg.episodes))
     with tempfile.TemporaryDirectory() as tmp:
         runner.run(cfg, Path(tmp))
         got = (Path(tmp) / files.CURVE).read_bytes()
     digest = hashlib.sha256(got).hexdigest()[:16]
+    what = "curve.csv" if episodes is None else f"curve.csv (first {cfg.episodes} episodes)"
     if got == expected:
-        return True, f"{run_dir}: curve.csv matches bit for bit (sha256 {digest}...)"
-    return False, f"{run_dir}: curve.csv DIFFERS from the stored one (new sha256 {digest}...)"
+        return True, f"{run_dir}: {what} matches bit for bit (sha256 {digest}...)"
+    return False, f"{run_dir}: {what} DIFFERS from the stored one (new sha256 {digest}...)"
 
 
 def main(argv: list[str] | None = None) -> None:
     parser = argparse.ArgumentParser(prog="pba-bench-rerun", description=__doc__.splitlines()[0])
     parser.add_argument("run_dirs", nargs="+", type=Path)
+    parser.add_argument("--episodes", type=int, metavar="K",
+                        help="retrain only the first K episodes and compare those rows")
     args = parser.parse_args(argv)
+    if args.episodes is not None and args.episodes < 1:
+        parser.error(f"--episodes={args.episodes} is not allowed: an integer >= 1")
     ok = True
     for run_dir in args.run_dirs:
         try:
-            match, message = rerun(run_dir)
+            match, message = rerun(run_dir, args.episodes)
         except Exception as exc:  # a user's folder: say what failed, keep going
             match, message = False, f"{run_dir}: cannot rerun ({type(exc).__name__}: {exc})"
         ok &= match

@@ -9,8 +9,8 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
+from pba_bench import build, exact, files, metrics, sweep
 from pba_bench import config as config_mod
-from pba_bench import exact, files, metrics, potentials
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
@@ -60,7 +60,7 @@ def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
     run_dir.mkdir(parents=True, exist_ok=True)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
     files.remove_stale_temporaries(run_dir)
-    files.write_atomic(run_dir / files.CONFIG, OmegaConf.to_yaml(cfg, resolve=True))
+    files.write_atomic(run_dir / files.CONFIG, build.record_text(cfg))
     return run_dir
 
 
@@ -78,7 +78,7 @@ def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: di
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
     """Validate ``cfg``, run its task, and write the run directory; returns the summary written."""
     config_mod.validate(cfg)
-    env, scheme, algo = config_mod.to_objects(cfg)
+    env, scheme, algo = build.to_objects(cfg)
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
     if cfg.task == "train":
@@ -99,13 +99,15 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     """Train packed runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
 
     Each member is (resolved config, run directory, its overrides). ac_nn members train in
-    lockstep in one ``train_batch`` (the packer grouped them so that only seeds, schemes and
-    learning rates differ); the others run one after another. Each directory also gets the
+    lockstep in one ``train_batch`` and must agree on all but seeds, schemes and learning rates
+    (``BatchMismatchError`` naming the key otherwise, before any work); the others run one after
+    another. Each directory also gets the
     ``.hydra/`` record a solo run would have (``config.yaml``, ``overrides.yaml``).
     """
     for cfg, _, _ in members:
         config_mod.validate(cfg)
-    objects = [config_mod.to_objects(cfg) for cfg, _, _ in members]
+    sweep.check_batch([cfg for cfg, _, _ in members])
+    objects = [build.to_objects(cfg) for cfg, _, _ in members]
     dirs = []
     for cfg, run_dir, overrides in members:
         run_dir = _prepare(cfg, run_dir)
@@ -150,7 +152,7 @@ def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
     model = pj.exact_model(env.p_jump, env.alias)
     best = exact.best_memoryless_policy(model)
     aliased_obs = pj.state_index(*pj.ALIAS_TARGET)
-    phi_s, _ = potentials.paper_tables()
+    phi_s, _ = pj.paper_potential_tables()
     shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
     visits = best.evaluation.visits
     return {

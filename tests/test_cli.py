@@ -11,7 +11,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from pba_bench.cli import rewrite_ranges
-from pba_bench.config import ConfigError
+from pba_bench.errors import ConfigError
 
 TINY = ["episodes=3", "env.max_episode_steps=60"]
 

@@ -5,8 +5,9 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pba_bench import exact, potentials, shaping
+from pba_bench import exact, shaping
 from pba_bench.envs import puddle_jump as pj
+from pba_bench.errors import SingularPolicyError
 
 
 def random_policy(rng, scale=0.5):
@@ -79,9 +80,9 @@ def test_any_mix_at_the_aliased_observation_is_worse():
 
 
 def test_singular_evaluation_is_a_clear_error():
-    with pytest.raises(exact.SingularPolicyError, match="never reaches the goal"):
+    with pytest.raises(SingularPolicyError, match="never reaches the goal"):
         exact.evaluate(pj.exact_model(0.0), np.full((100, 5), 0.2))
-    with pytest.raises(exact.SingularPolicyError, match="unreachable"):
+    with pytest.raises(SingularPolicyError, match="unreachable"):
         exact.best_memoryless_policy(pj.exact_model(0.0))
 
 
@@ -89,7 +90,7 @@ def test_singular_evaluation_is_a_clear_error():
 def gradient_case():
     model = pj.exact_model(0.5, alias=False)
     theta = np.random.default_rng(0).normal(size=(100, 5)) * 0.5
-    phi_s, phi_sa = potentials.paper_tables()
+    phi_s, phi_sa = pj.paper_potential_tables()
     return model, theta, phi_s, phi_sa, exact.finite_difference_gradient(model, theta, 1.0)
 
 

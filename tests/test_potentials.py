@@ -11,8 +11,9 @@ import pytest
 
 from pba_bench import paper_potentials as pp
 from pba_bench import potentials
-from pba_bench.config import AcNNConfig, ConfigError, MountainCarConfig
-from pba_bench.potentials import Potential, PotentialError
+from pba_bench.config import AcNNConfig, MountainCarConfig
+from pba_bench.errors import ConfigError, PotentialError
+from pba_bench.potentials import Potential
 
 MY_POTENTIALS = """
 import math

@@ -9,7 +9,8 @@ import pandas as pd
 import pytest
 from omegaconf import OmegaConf
 
-from pba_bench.report import NoRunsError, report
+from pba_bench.errors import NoRunsError
+from pba_bench.report import report
 
 
 def make_run(root, env="puddle_jump", scheme="none", seed=0, p_jump=0.2, first100=100.0, converged=False,

@@ -25,7 +25,7 @@ def test_configs_recorded_before_configurable_potentials_still_rerun_and_resume(
     from omegaconf import OmegaConf
 
     from pba_bench import sweep
-    from pba_bench.config import upgrade_recorded
+    from pba_bench.build import upgrade_recorded
 
     subprocess.run([sys.executable, "-m", "pba_bench.cli", "episodes=15", "hydra.run.dir=run"], cwd=tmp_path,
                    check=True, capture_output=True)

@@ -14,7 +14,7 @@ def tables(**kwargs):
     """The paper's gridworld potentials (optionally with other parameters) as state tables."""
     pbrs = potentials.for_scheme("pbrs", "puddle_jump", None, {k: v for k, v in kwargs.items() if k != "advice_high"})
     pba = potentials.for_scheme("back", "puddle_jump", None, kwargs)
-    return potentials.puddle_jump_tables(pbrs, True)[0], potentials.puddle_jump_tables(pba, True)[1]
+    return pj.potential_tables(pbrs, True)[0], pj.potential_tables(pba, True)[1]
 
 
 def test_pbrs_potential_rows():

@@ -8,7 +8,7 @@ from gymnasium.utils.env_checker import check_env
 from pba_bench import paper_potentials as pp
 from pba_bench.config import AcNNConfig, AcTabularConfig, MountainCarConfig, PuddleJumpConfig
 from pba_bench.envs import mountain_car as mc
-from pba_bench.potentials import PotentialError
+from pba_bench.errors import PotentialError
 from pba_bench.trainers import ac_tabular
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
 

@@ -1,4 +1,4 @@
-# The paper's 10x10 puddle-jump gridworld (Sec. V-A); see README "Config groups" for why each default.
+# The paper's 10x10 puddle-jump gridworld (Sec. V-A); see docs/configuration.md for why each default.
 defaults:
   - puddle_jump_schema
   - _self_

@@ -15,11 +15,14 @@ same tables the compiled trainer and the exact model use.
 
 from __future__ import annotations
 
+import functools
 from dataclasses import dataclass
 
 import gymnasium as gym
 import numba
 import numpy as np
+
+from pba_bench import potentials
 
 SIZE = 10
 N_STATES = SIZE * SIZE
@@ -182,3 +185,36 @@ class PuddleJumpEnv(gym.Env):
         self._state = int(next_state)
         obs, info = self._observe()
         return obs, float(reward), bool(terminated), False, info
+
+
+def potential_tables(potential: potentials.Potential | None, alias: bool) -> tuple[np.ndarray, np.ndarray]:
+    """Tabulate a gridworld potential over true states: (phi_s[s], phi_sa[s, a]), read-only.
+
+    The gridworld is finite and its potential depends on (obs, state[, action]) only, so one
+    call per entry here is exact and lets the compiled loops index arrays. The goal (terminal)
+    and the puddle cells (never occupied) stay 0, and are never passed to the function; the
+    other table (the one the scheme does not read) is all 0.
+    """
+    phi_s = np.zeros(N_STATES)
+    phi_sa = np.zeros((N_STATES, N_ACTIONS))
+    obs_of = observation_map(alias)
+    if potential is not None:
+        for s in range(N_STATES):
+            if s == GOAL_STATE or cell(s)[1] == PUDDLE_ROW:
+                continue
+            obs, info = np.int64(obs_of[s]), {"state": cell(s)}
+            if potential.kind == "state":
+                phi_s[s] = potential(obs, info)
+            else:
+                phi_sa[s] = [potential(obs, info, a) for a in range(N_ACTIONS)]
+    phi_s.flags.writeable = False
+    phi_sa.flags.writeable = False
+    return phi_s, phi_sa
+
+
+@functools.cache
+def paper_potential_tables() -> tuple[np.ndarray, np.ndarray]:
+    """The paper's gridworld potentials with their defaults: (phi_PBRS[s], phi_PBA[s, a])."""
+    phi_s, _ = potential_tables(potentials.for_scheme("pbrs", "puddle_jump"), alias=True)
+    _, phi_sa = potential_tables(potentials.for_scheme("back", "puddle_jump"), alias=True)
+    return phi_s, phi_sa

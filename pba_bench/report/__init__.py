@@ -11,7 +11,8 @@ import pandas as pd
 
 from pba_bench import files
 from pba_bench.report import figures, tables
-from pba_bench.report.collect import NoRunsError, collect, group_keys
+from pba_bench.errors import NoRunsError
+from pba_bench.report.collect import collect, group_keys
 
 __all__ = ["NoRunsError", "report"]
 

@@ -8,13 +8,14 @@ from typing import Any
 from hydra.experimental.callback import Callback
 from omegaconf import DictConfig
 
+from pba_bench.errors import NoRunsError
+from pba_bench.report import report
+
 
 class ReportCallback(Callback):
     """``on_multirun_end``: ``report([sweep_dir], sweep_dir)`` and one line with the paths written."""
 
     def on_multirun_end(self, config: DictConfig, **kwargs: Any) -> None:
-        from pba_bench.report import NoRunsError, report
-
         sweep_dir = Path(config.hydra.sweep.dir)
         try:
             out = report([sweep_dir], sweep_dir)

@@ -10,15 +10,12 @@ import numpy as np
 import pandas as pd
 from omegaconf import OmegaConf
 
-from pba_bench import files
+from pba_bench import build, files
+from pba_bench.errors import NoRunsError
 from pba_bench.sweep import NON_RESULT_KEYS, flatten
 
 # Keys that never define a group: the seed is what a group aggregates over.
 NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
-
-
-class NoRunsError(ValueError):
-    """No complete training run was found under the given folders."""
 
 
 @dataclass
@@ -62,6 +59,7 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
     Raises ``NoRunsError`` if nothing is left.
     """
     rows, curves, problems = [], {}, []
+    versions: dict[str, set] = {}  # algo -> numerics versions seen
     for top in dirs:
         top = Path(top)
         if not top.is_dir():
@@ -71,7 +69,8 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
             run_dir = summary_path.parent
             try:
                 summary = json.loads(summary_path.read_text())
-                config = OmegaConf.to_container(OmegaConf.load(run_dir / files.CONFIG), resolve=True)
+                recorded, record = build.read_recorded(run_dir / files.CONFIG)
+                config = OmegaConf.to_container(recorded, resolve=True)
             except Exception as exc:  # user data: report it, keep going
                 problems.append(f"{run_dir}: unreadable summary.json or config.yaml ({type(exc).__name__})")
                 continue
@@ -79,6 +78,7 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
                 continue
             if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
                 continue
+            versions.setdefault(config["algo"]["name"], set()).add(record["numerics_version"])
             key = str(run_dir)
             row = {"run": key, **flatten(config), **flatten(summary)}
             try:
@@ -90,6 +90,10 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
             except Exception as exc:
                 problems.append(f"{run_dir}: corrupt or missing curve.csv ({exc}); its summary is used, its curve is not")
             rows.append(row)
+    for algo, seen in sorted(versions.items()):
+        if len(seen) > 1:
+            problems.append(f"runs of algo={algo} were computed with numerics versions {sorted(seen)}: "
+                            "numbers from different versions are not comparable run for run")
     if not rows:
         where = ", ".join(str(d) for d in dirs)
         raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}")

@@ -35,11 +35,13 @@ from torch import nn
 from pba_bench import potentials, shaping
 from pba_bench.config import AcNNConfig, MountainCarConfig
 from pba_bench.envs import mountain_car as mc
+from pba_bench.errors import BatchMismatchError
 from pba_bench.trainers.result import MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
 
 NOISE_BLOCK = 1024
 SIGMA_FLOOR = 1e-5
 DTYPES = {"float32": torch.float32, "float64": torch.float64}
+SHARED_ALGO_KEYS = ("hidden", "dtype")  # one stacked network layout and precision per batch
 
 
 @dataclass(frozen=True)
@@ -233,11 +235,18 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
                 on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
 
-    Members must share ``hidden`` and ``dtype`` (the packer only batches such runs). A member whose
-    TD error, log-prob or parameters turn non-finite stops with status ``diverged``.
+    Members share ``hidden`` and ``dtype`` (``BatchMismatchError`` naming the key otherwise); each
+    has its own seed, scheme, learning rates and gamma. A member whose TD error, log-prob or
+    parameters turn non-finite stops with status ``diverged``.
     """
     n = len(members)
     algo0 = members[0].algo
+    for key in SHARED_ALGO_KEYS:
+        values = [getattr(m.algo, key) for m in members]
+        values = [tuple(v) if isinstance(v, list) else v for v in values]  # hidden: list or tuple
+        if any(v != values[0] for v in values):
+            raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
+                                     f"but they have {sorted(set(map(str, values)))}")
     dtype = DTYPES[algo0.dtype]
     params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype) for m in members], dtype)
     lr_actor = torch.tensor([m.algo.lr_actor for m in members], dtype=dtype)

@@ -101,7 +101,7 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabula
     rng = np.random.default_rng(seed)
     theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     V = np.zeros(pj.N_STATES)
-    phi_s, phi_sa = potentials.puddle_jump_tables(scheme.potential, env.alias)
+    phi_s, phi_sa = pj.potential_tables(scheme.potential, env.alias)
     curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     for first in range(0, episodes, chunk):
@@ -131,7 +131,7 @@ def train_reference(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo
     theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     V = np.zeros(pj.N_STATES)
     probs = np.empty(pj.N_ACTIONS)
-    phi_s, phi_sa = potentials.puddle_jump_tables(scheme.potential, env.alias)
+    phi_s, phi_sa = pj.potential_tables(scheme.potential, env.alias)
     code = shaping.scheme_id(scheme.name)
     gamma = algo.gamma
     boltzmann = boltzmann_row.py_func

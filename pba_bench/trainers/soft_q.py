@@ -18,8 +18,9 @@ import numba
 import numpy as np
 
 from pba_bench import potentials, shaping
-from pba_bench.config import ConfigError, PuddleJumpConfig, SoftQConfig
+from pba_bench.config import PuddleJumpConfig, SoftQConfig
 from pba_bench.envs import puddle_jump as pj
+from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
@@ -75,7 +76,7 @@ def _state_potential(scheme: potentials.Scheme) -> potentials.Potential:
 
 def observation_potential(env: PuddleJumpConfig, scheme: potentials.Scheme) -> np.ndarray:
     """phi_PBRS per observation, for Q0 + phi (aliased states must share their potential)."""
-    phi_s, _ = potentials.puddle_jump_tables(_state_potential(scheme), env.alias)
+    phi_s, _ = pj.potential_tables(_state_potential(scheme), env.alias)
     obs_of = pj.observation_map(env.alias)
     phi_obs = np.zeros(pj.N_STATES)
     phi_obs[obs_of] = phi_s
@@ -95,7 +96,7 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQCon
     """
     scheme = potentials.as_scheme(scheme, env.name)
     rng = np.random.default_rng(seed)
-    phi_s, _ = potentials.puddle_jump_tables(scheme.potential if scheme.name == "pbrs" else None, env.alias)
+    phi_s, _ = pj.potential_tables(scheme.potential if scheme.name == "pbrs" else None, env.alias)
     Q = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     if algo.q_init == "potential":
         Q += observation_potential(env, scheme)[:, None]

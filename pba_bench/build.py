@@ -1,0 +1,102 @@
+"""From a validated config to the objects a trainer takes, and from a recorded ``config.yaml``
+back to today's form.
+
+A run record is the resolved task config plus a ``record`` block: the numerics version of the
+code that computed it (``NUMERICS_VERSIONS``, per algo) and the package version. Reading a
+record (``read_recorded``) migrates legacy forms and gives every key added since at its schema
+default, which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
+"""
+
+from __future__ import annotations
+
+import dataclasses
+import inspect
+from pathlib import Path
+from typing import Any
+
+from omegaconf import DictConfig, OmegaConf
+
+from pba_bench import __version__, config, potentials
+
+# Bump an algo's entry when the same config and seed would give different numbers (a new kernel,
+# a changed update order); never for new keys whose defaults keep the old numbers. A sweep then
+# treats runs recorded with another version as different runs. Records made before versioning
+# carry no record block and are version 1.
+NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 1, "sb3_a2c": 1, "sb3_ppo": 1}
+RECORD_KEY = "record"
+UNVERSIONED = {"numerics_version": 1, "package_version": None}
+
+
+def numerics_version(cfg: DictConfig | dict) -> int:
+    """The numerics version this code computes a config's results with."""
+    return NUMERICS_VERSIONS[cfg["algo"]["name"]]
+
+
+def record_text(cfg: DictConfig) -> str:
+    """The ``config.yaml`` text of a run: the resolved config, then its ``record`` block."""
+    data = OmegaConf.to_container(cfg, resolve=True)
+    data[RECORD_KEY] = {"numerics_version": numerics_version(data), "package_version": __version__}
+    return OmegaConf.to_yaml(OmegaConf.create(data))
+
+
+def read_recorded(path: Path) -> tuple[DictConfig, dict]:
+    """(config in today's form, record) from a run's ``config.yaml``; see ``upgrade_recorded``."""
+    cfg = OmegaConf.load(path)
+    record = {**UNVERSIONED, **OmegaConf.to_container(cfg.pop(RECORD_KEY, None) or OmegaConf.create({}))}
+    return upgrade_recorded(cfg), record
+
+
+LEGACY_POTENTIAL_KEYS = ("u0", "u1", "advice_high")
+
+
+def _upgrade_potentials(cfg: DictConfig) -> DictConfig:
+    # Runs recorded before potentials were configurable (up to commit f1ca013) kept the gridworld's
+    # potential parameters in env.u0/u1/advice_high and had no scheme.potential: they become the
+    # paper's function and, where they differ from its defaults, scheme.potential_kwargs.
+    if "potential" in cfg.scheme:
+        return cfg
+    legacy = {k: cfg.env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in cfg.env}
+    potential = potentials.for_scheme(cfg.scheme.name, cfg.env.name)
+    cfg.scheme.potential = potential.path if potential else None
+    defaults = {k: p.default for k, p in inspect.signature(potential.fn).parameters.items()} if potential else {}
+    cfg.scheme.potential_kwargs = {k: v for k, v in legacy.items() if k in defaults and v != defaults[k]}
+    return cfg
+
+
+def _defaults(schema) -> dict:
+    """The schema's fields that have defaults, as plain values (MISSING fields left out)."""
+    out = {}
+    for f in dataclasses.fields(schema):
+        if f.default is not dataclasses.MISSING:
+            out[f.name] = f.default
+        elif f.default_factory is not dataclasses.MISSING:
+            out[f.name] = f.default_factory()
+    return out
+
+
+def upgrade_recorded(cfg: DictConfig) -> DictConfig:
+    """A recorded config in today's form: legacy potentials migrated, later keys at their defaults.
+
+    Recorded values always win; a key the record lacks gets its schema default, so an old run
+    reads exactly like one recorded today (a resumed sweep sees no mismatch, a rerun computes
+    the same numbers).
+    """
+    cfg = _upgrade_potentials(cfg)
+    data = OmegaConf.to_container(cfg)
+    groups = {"env": config.ENV_SCHEMAS.get(data["env"]["name"]),
+              "algo": config.ALGO_SCHEMAS.get(data["algo"]["name"]), "scheme": config.SchemeConfig}
+    top = {k: v for k, v in _defaults(config.Config).items() if k not in groups}
+    data = {**top, **data}
+    for group, schema in groups.items():
+        if schema is not None:  # an unknown name is left for validate() to reject
+            data[group] = {**_defaults(schema), **data[group]}
+    return OmegaConf.create(data)
+
+
+def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
+    """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a validated config."""
+    env = config.ENV_SCHEMAS[cfg.env.name](**OmegaConf.to_container(cfg.env, resolve=True))
+    algo = config.ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
+    if hasattr(algo, "hidden"):
+        algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
+    return env, potentials.from_config(cfg.scheme, cfg.env.name), algo

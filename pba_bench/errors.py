@@ -1,0 +1,30 @@
+"""Every error pba-bench raises on purpose, under one base: the CLI catches ``PbaBenchError`` once
+and prints its message as one line. A leaf module: it imports nothing of ours."""
+
+
+class PbaBenchError(Exception):
+    """Base of the errors whose message is meant for the user, as one line."""
+
+
+class ConfigError(PbaBenchError, ValueError):
+    """A config value is out of range or incompatible; the message names the key, value and what is allowed."""
+
+
+class PotentialError(PbaBenchError, ValueError):
+    """A potential returned something other than one finite number, or raised."""
+
+
+class SweepMismatchError(PbaBenchError, ValueError):
+    """A stored complete run was made with a different config or numerics version than the sweep asks for."""
+
+
+class BatchMismatchError(PbaBenchError, ValueError):
+    """Runs trained together in one batch disagree on something the batch shares (the key is named)."""
+
+
+class SingularPolicyError(PbaBenchError, ValueError):
+    """An exact policy evaluation has no solution (the policy never reaches the goal from a state it visits)."""
+
+
+class NoRunsError(PbaBenchError, ValueError):
+    """A report found no complete training runs to report."""

@@ -1,0 +1,163 @@
+"""Run records: versioned config.yaml, legacy and later keys read at their defaults, committed
+results that still resume as complete and rerun bit for bit, and batches that check their members."""
+
+import json
+import shutil
+import subprocess
+import sys
+from pathlib import Path
+
+import pytest
+from omegaconf import OmegaConf
+
+from composing import compose
+from pba_bench import __version__, build, runner, sweep
+from pba_bench.errors import BatchMismatchError, SweepMismatchError
+
+ROOT = Path(__file__).resolve().parents[1]
+OUTPUTS = ROOT / "outputs"
+CLI = [sys.executable, "-m", "pba_bench.cli"]
+
+
+def run_cli(cwd, *args, check=True):
+    proc = subprocess.run([*CLI, *args], cwd=cwd, capture_output=True, text=True, timeout=600)
+    if check:
+        assert proc.returncode == 0, proc.stderr
+    return proc
+
+
+def test_config_yaml_records_the_numerics_and_package_versions(tmp_path):
+    run_cli(tmp_path, "episodes=3", "hydra.run.dir=run")
+    stored = OmegaConf.load(tmp_path / "run/config.yaml")
+    assert stored.record.numerics_version == build.NUMERICS_VERSIONS["ac_tabular"]
+    assert stored.record.package_version == __version__
+    cfg, record = build.read_recorded(tmp_path / "run/config.yaml")
+    assert "record" not in cfg and record["numerics_version"] == build.NUMERICS_VERSIONS["ac_tabular"]
+
+
+def test_a_run_of_another_numerics_version_is_not_the_same_run(tmp_path, monkeypatch):
+    args = ["-m", "scheme=none,back", "episodes=3", "name=v"]
+    run_cli(tmp_path, *args)
+    run_dir = next((tmp_path / "outputs/sweeps/v").glob("*scheme=back*"))
+    cfg, _ = build.read_recorded(run_dir / "config.yaml")
+    assert sweep.is_complete(run_dir, cfg)
+    monkeypatch.setitem(build.NUMERICS_VERSIONS, "ac_tabular", 2)
+    with pytest.raises(SweepMismatchError, match="numerics version 1 .* version 2"):
+        sweep.is_complete(run_dir, cfg)
+    monkeypatch.undo()
+    # Through the CLI: a stored record of version 0 stops the sweep with one line naming it.
+    text = (run_dir / "config.yaml").read_text().replace("numerics_version: 1", "numerics_version: 0")
+    (run_dir / "config.yaml").write_text(text)
+    proc = run_cli(tmp_path, *args, check=False)
+    assert proc.returncode == 2 and len(proc.stderr.strip().splitlines()) == 1
+    assert "numerics version 0" in proc.stderr and "resume=false" in proc.stderr
+
+
+def test_a_key_added_later_with_a_default_keeps_old_sweeps_complete(tmp_path):
+    """A record written before a key existed lacks it: it reads at its schema default, the sweep
+    resumes as complete and the run reruns bit for bit."""
+    args = ["-m", "scheme=none,ahead", "seed=0-1", "episodes=5", "name=old"]
+    run_cli(tmp_path, *args)
+    runs = sorted((tmp_path / "outputs/sweeps/old").glob("*/config.yaml"))
+    assert len(runs) == 4
+    for path in runs:  # as if written before these keys existed (and before run records had versions)
+        data = OmegaConf.to_container(OmegaConf.load(path))
+        del data["env"]["converge_fraction"], data["scheme"]["terminal_potential"], data["batch_size"]
+        del data["record"]
+        OmegaConf.save(OmegaConf.create(data), path)
+    resumed = run_cli(tmp_path, *args)
+    assert "4 of 4 runs already complete, skipped; launching 0" in resumed.stdout
+    rerun = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(runs[0].parent)], capture_output=True,
+                           text=True)
+    assert rerun.returncode == 0 and "matches bit for bit" in rerun.stdout, rerun.stdout
+
+
+# A sample of committed runs of every trainer and experiment: (run folder, episodes to rerun or
+# None for the whole run). Neural and SB3 runs rerun their first episodes (minutes otherwise).
+COMMITTED = [
+    ("paper/gridworld_p0.2/env.alias=False,scheme=ahead,seed=0", None),
+    ("paper/gridworld_p0.2/env.alias=True,scheme=back,seed=7", None),
+    ("lr_sensitivity/gridworld/algo.lr_actor=0.05,env.alias=True,scheme=pbrs,seed=4", None),
+    ("lr_sensitivity/gridworld/algo.lr_actor=0.002,env.alias=False,scheme=none,seed=1", None),
+    ("paper/mountain_car/algo=ac_nn,env=mountain_car,scheme=back,seed=0", 2),
+    ("paper/mountain_car/algo=ac_nn,env=mountain_car,scheme=ahead,seed=8", 2),
+    ("paper/mountain_car_cost1/algo=ac_nn,env.action_cost=1.0,env=mountain_car,scheme=pbrs,seed=1", 2),
+    ("lr_sensitivity/mountain_car/algo.lr_actor=0.0001,algo=ac_nn,env=mountain_car,scheme=none,seed=0", 2),
+    ("sb3_mountain_car/algo=sb3_a2c,env=mountain_car,scheme=back,seed=1", 3),
+    ("paper/soft_q_equivalence", None),
+    ("paper/soft_q_equivalence_terminal1", None),
+    ("paper/exact_p0.2", None),
+]
+
+
+@pytest.mark.parametrize("run, episodes", COMMITTED, ids=[r for r, _ in COMMITTED])
+def test_committed_runs_still_resume_as_complete_and_rerun_bit_for_bit(run, episodes):
+    run_dir = OUTPUTS / run
+    assert (run_dir / "summary.json").is_file(), f"{run} is not committed any more: update the sample"
+    overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
+    assert sweep.is_complete(run_dir, compose(overrides))
+    extra = [] if episodes is None else ["--episodes", str(episodes)]
+    proc = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(run_dir), *extra], capture_output=True,
+                          text=True, timeout=600)
+    assert proc.returncode == 0 and ("matches bit for bit" in proc.stdout or "summary.json matches" in proc.stdout), \
+        proc.stdout + proc.stderr
+
+
+@pytest.mark.parametrize("run", ["env.p_jump=0.1,scheme=pbrs,seed=3", "env.p_jump=1.0,scheme=back,seed=49"])
+def test_committed_runs_without_a_kept_curve_still_resume_as_complete(run):
+    run_dir = OUTPUTS / "paper/gridworld_pjump" / run  # the p_jump sweep keeps summaries only
+    overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
+    assert sweep.is_complete(run_dir, compose(overrides))
+
+
+def test_rerun_of_an_experiment_detects_a_changed_summary(tmp_path):
+    shutil.copytree(OUTPUTS / "paper/exact_p0.2", tmp_path / "exact")
+    summary = json.loads((tmp_path / "exact/summary.json").read_text())
+    summary["j_star_mdp"] += 1e-9
+    (tmp_path / "exact/summary.json").write_text(json.dumps(summary))
+    proc = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(tmp_path / "exact")], capture_output=True,
+                          text=True)
+    assert proc.returncode == 1 and "summary.json DIFFERS" in proc.stdout
+
+
+def _members(tmp_path, *variants):
+    """Packed-job members (config, run dir, overrides): mountain car ac_nn, one per override list."""
+    base = ["env=mountain_car", "algo=ac_nn", "episodes=1", "env.max_episode_steps=5"]
+    out = []
+    for i, extra in enumerate(variants):
+        cfg = compose(base + list(extra))
+        out.append((OmegaConf.create(OmegaConf.to_container(cfg, resolve=True)), tmp_path / f"m{i}", []))
+    return out
+
+
+@pytest.mark.parametrize("other, key", [
+    (["env.action_cost=1.0"], "env.action_cost"),
+    (["episodes=2"], "episodes"),
+    (["env.max_episode_steps=6"], "env.max_episode_steps"),
+    (["algo.hidden=[32,32]"], "algo.hidden"),
+    (["algo.dtype=float64"], "algo.dtype"),
+    (["algo.gamma=0.9"], "algo.gamma"),
+])
+def test_a_batch_whose_members_disagree_on_a_shared_key_is_refused(tmp_path, other, key):
+    members = _members(tmp_path, ["seed=0"], ["seed=1", *other])
+    with pytest.raises(BatchMismatchError, match=rf"^{key}: members of one lockstep batch must agree"):
+        runner.run_batch(members)
+    assert not any(d.exists() for _, d, _ in members)  # refused before any work
+
+
+def test_a_batch_may_mix_seeds_schemes_and_learning_rates(tmp_path):
+    members = _members(tmp_path, ["seed=0", "scheme=none"], ["seed=1", "scheme=back", "algo.lr_actor=1e-3"])
+    summaries = runner.run_batch(members)
+    assert [s["status"] for s in summaries] == ["ok", "ok"]
+
+
+def test_the_batched_trainer_itself_refuses_members_of_different_networks():
+    from pba_bench.config import AcNNConfig, MountainCarConfig
+    from pba_bench.trainers import ac_nn
+
+    env = MountainCarConfig(max_episode_steps=5)
+    for key, value in (("hidden", (32,)), ("dtype", "float64")):
+        other = AcNNConfig(**{key: value})
+        members = [ac_nn.Member("none", AcNNConfig(), 0), ac_nn.Member("none", other, 1)]
+        with pytest.raises(BatchMismatchError, match=f"algo.{key}"):
+            ac_nn.train_batch(env, members, 1)
