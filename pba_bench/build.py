@@ -1,22 +1,27 @@
 """From a validated config to the objects a trainer takes, and from a recorded ``config.yaml``
 back to today's form.
 
-A run record is the resolved task config plus a ``record`` block: the numerics version of the
-code that computed it (``NUMERICS_VERSIONS``, per algo) and the package version. Reading a
-record (``read_recorded``) migrates legacy forms and gives every key added since at its schema
-default, which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
+A run record (``config.yaml``) is a ``record`` block, then the resolved task config. The block
+holds the numerics version of the code that computed the run (``NUMERICS_VERSIONS``, per algo),
+the package version and the SHA-256 of the config's YAML, so that a truncated or edited file is
+told from a complete one. Reading a record (``read_recorded``) migrates legacy forms (records
+from before versioning have no block) and gives every key added since at its schema default,
+which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
 """
 
 from __future__ import annotations
 
 import dataclasses
+import hashlib
 import inspect
 from pathlib import Path
 from typing import Any
 
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import __version__, config, potentials
+from pba_bench import __version__, config, files, potentials
+from pba_bench.envs import mountain_car, puddle_jump
+from pba_bench.errors import DamagedRunError
 
 # Bump an algo's entry when the same config and seed would give different numbers (a new kernel,
 # a changed update order); never for new keys whose defaults keep the old numbers. A sweep then
@@ -32,18 +37,38 @@ def numerics_version(cfg: DictConfig | dict) -> int:
     return NUMERICS_VERSIONS[cfg["algo"]["name"]]
 
 
+def _digest(body: str) -> str:
+    return hashlib.sha256(body.encode()).hexdigest()
+
+
 def record_text(cfg: DictConfig) -> str:
-    """The ``config.yaml`` text of a run: the resolved config, then its ``record`` block."""
-    data = OmegaConf.to_container(cfg, resolve=True)
-    data[RECORD_KEY] = {"numerics_version": numerics_version(data), "package_version": __version__}
-    return OmegaConf.to_yaml(OmegaConf.create(data))
+    """The ``config.yaml`` text of a run: its ``record`` block, then the resolved config."""
+    body = OmegaConf.to_yaml(OmegaConf.create(OmegaConf.to_container(cfg, resolve=True)))
+    record = {"numerics_version": numerics_version(cfg), "package_version": __version__,
+              "config_sha256": _digest(body)}
+    return OmegaConf.to_yaml(OmegaConf.create({RECORD_KEY: record})) + body
 
 
 def read_recorded(path: Path) -> tuple[DictConfig, dict]:
-    """(config in today's form, record) from a run's ``config.yaml``; see ``upgrade_recorded``."""
-    cfg = OmegaConf.load(path)
-    record = {**UNVERSIONED, **OmegaConf.to_container(cfg.pop(RECORD_KEY, None) or OmegaConf.create({}))}
-    return upgrade_recorded(cfg), record
+    """(config in today's form, record) from a run's ``config.yaml``; see ``upgrade_recorded``.
+
+    ``DamagedRunError`` naming the file if it is missing, unreadable, not a run config, or does
+    not match its record's checksum (truncated or edited).
+    """
+    cfg = files.read_record_file(path, lambda data: OmegaConf.create(data.decode()))
+    if not isinstance(cfg, DictConfig):
+        raise DamagedRunError(f"{files.CONFIG} unreadable (not a mapping)")
+    record = cfg.pop(RECORD_KEY, None)
+    if record is None:
+        record = dict(UNVERSIONED)
+    else:
+        record = OmegaConf.to_container(record) if isinstance(record, DictConfig) else {}
+        if record.get("config_sha256") != _digest(OmegaConf.to_yaml(cfg)):
+            raise DamagedRunError(f"{files.CONFIG} does not match its record's checksum (truncated or edited)")
+    try:
+        return upgrade_recorded(cfg), record
+    except Exception as exc:  # keys missing or of the wrong kind: not a config this code wrote
+        raise DamagedRunError(f"{files.CONFIG} unreadable (not a run config: {type(exc).__name__})") from None
 
 
 LEGACY_POTENTIAL_KEYS = ("u0", "u1", "advice_high")
@@ -100,3 +125,17 @@ def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     if hasattr(algo, "hidden"):
         algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
     return env, potentials.from_config(cfg.scheme, cfg.env.name), algo
+
+
+# How each env evaluates a potential before training, the way its trainers will.
+PROBES = {"puddle_jump": lambda potential, env: puddle_jump.potential_tables(potential, env.alias),
+          "mountain_car": lambda potential, env: mountain_car.probe_potential(potential)}
+
+
+def check(cfg: DictConfig) -> None:
+    """Everything a run could fail on before its first update, raised before any work: the config
+    (``config.validate``) and its potential, evaluated where the env's trainers first call it."""
+    config.validate(cfg)
+    env, scheme, _ = to_objects(cfg)
+    if scheme.potential is not None:
+        PROBES[env.name](scheme.potential, env)

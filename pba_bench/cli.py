@@ -79,11 +79,11 @@ def task(cfg: DictConfig) -> dict:
     """Hydra task: train one run into Hydra's output directory and print a one-line summary."""
     hc = HydraConfig.get()
     if cfg.batch_spec:
-        return _run_packed(cfg.batch_spec)
+        with one_line_errors():
+            return _run_packed(cfg.batch_spec)
     run_dir = Path(hc.runtime.output_dir)
     show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
     with one_line_errors():
-        config_mod.validate(cfg)
         # disable=None: tqdm shows the bar only on a terminal.
         with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
                   file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
@@ -115,6 +115,9 @@ def one_line_errors() -> Iterator[None]:
 
 def _run_packed(spec_path: str) -> list[dict]:
     """A packed job: train the runs its spec lists, printing ``[k/N] run: summary`` for each."""
+    if not Path(spec_path).is_file():
+        raise ConfigError(f"batch_spec={spec_path} is not allowed: it is set by the sweeper on a packed job (the "
+                          "file listing its runs); leave it unset")
     spec = OmegaConf.load(spec_path)
     members = [(OmegaConf.create(OmegaConf.to_container(m.config)), Path(m.run_dir), list(m.overrides))
                for m in spec.members]
@@ -123,8 +126,7 @@ def _run_packed(spec_path: str) -> list[dict]:
         m = spec.members[i]
         print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary)}", flush=True)
 
-    with one_line_errors():
-        return runner.run_batch(members, announce)
+    return runner.run_batch(members, announce)
 
 
 def one_line_error(exc: BaseException) -> str:

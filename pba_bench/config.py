@@ -11,6 +11,7 @@ existed: recorded configs that lack it are read with that default (``build.upgra
 
 from __future__ import annotations
 
+import math
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -91,6 +92,9 @@ class Sb3Config:
 SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
 
 TASKS = ("train", "soft_q_equivalence", "exact")
+# One seed range for every trainer: numpy's legacy seeding, which Stable-Baselines3 uses, takes 32
+# bits (default_rng, torch.manual_seed and gymnasium take more, none takes a negative seed).
+SEED_MAX = 2**32 - 1
 
 
 @dataclass
@@ -135,6 +139,10 @@ def register_configs() -> None:
     cs.store(group="scheme", name="scheme_schema", node=SchemeConfig)
 
 
+def _finite(value: Any) -> bool:
+    return isinstance(value, (int, float)) and math.isfinite(value)
+
+
 def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
     if not ok:
         raise ConfigError(f"{key}={value} is not allowed: {allowed}")
@@ -144,6 +152,8 @@ def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config."""
     algo, env, scheme = cfg.algo.name, cfg.env.name, cfg.scheme.name
     _require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
+    _require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
+             "seeding, which Stable-Baselines3 uses, takes 32 bits)")
     _require(env in ALGO_ENVS.get(algo, ()), "algo", algo,
              f"env={env} is trained by algo in {[a for a, e in ALGO_ENVS.items() if env in e]}")
     _require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
@@ -152,12 +162,14 @@ def validate(cfg: DictConfig) -> None:
     _require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
     for key in ("lr_actor", "lr_critic", "lr"):
         if key in cfg.algo:
-            _require(cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key], "a learning rate > 0")
+            _require(_finite(cfg.algo[key]) and cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key],
+                     "a finite learning rate > 0")
     if algo == "soft_q":
         _require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
                  "< 1 for soft_q (with gamma = 1 the entropy bonus alpha*ln 5 per step outweighs the "
                  "-0.05 step cost and soft values grow without bound)")
-        _require(cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha, "a temperature > 0")
+        _require(_finite(cfg.algo.alpha) and cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha,
+                 "a finite temperature > 0")
         _require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
         _require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
     if algo == "ac_nn":
@@ -168,13 +180,16 @@ def validate(cfg: DictConfig) -> None:
         _validate_sb3(cfg)
     if env == "mountain_car":
         e = cfg.env
-        _require(e.action_cost >= 0, "env.action_cost", e.action_cost, "a cost >= 0")
+        _require(_finite(e.action_cost) and e.action_cost >= 0, "env.action_cost", e.action_cost,
+                 "a finite cost >= 0")
         _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
         _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
         _require(1 <= e.converge_min_successes <= e.converge_window, "env.converge_min_successes",
                  e.converge_min_successes, f"an integer in [1, env.converge_window={e.converge_window}]")
     _require(cfg.task != "exact" or env == "puddle_jump", "env", env, "puddle_jump for experiment=exact")
     potentials.from_config(cfg.scheme, env)  # imports and checks scheme.potential
+    _require(_finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
+             "a finite number")
     _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence",
              "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "0 (a non-zero terminal potential is only for experiment=soft_q_equivalence)")
@@ -202,6 +217,8 @@ def _validate_sb3(cfg: DictConfig) -> None:
     import stable_baselines3
 
     cls = getattr(stable_baselines3, SB3_CLASSES[algo])
+    _require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
+             f"one of {', '.join(sorted(cls.policy_aliases))}")
     hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
     reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
     if reserved:
@@ -211,3 +228,35 @@ def _validate_sb3(cfg: DictConfig) -> None:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
     except TypeError as exc:
         raise ConfigError(f"algo.hyperparams={hyper} is not allowed: {cls.__name__} says {exc}") from None
+
+
+# Launcher keys (hydra.launcher.<key>) pba-bench checks before a sweep launches anything: the
+# launchers themselves fail late, with tracebacks, on these.
+def _positive_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool) and v >= 1
+
+
+def _positive_int_or_null(v: Any) -> bool:  # null: the launcher's own default
+    return v is None or _positive_int(v)
+
+
+LAUNCHER_RULES = {
+    "n_jobs": (lambda v: isinstance(v, int) and not isinstance(v, bool) and v != 0,
+               "a number of workers other than 0 (-1: one per core)"),
+    "timeout_min": (_positive_int_or_null, "an integer >= 1, or null"),
+    "cpus_per_task": (_positive_int_or_null, "an integer >= 1, or null"),
+    "nodes": (_positive_int_or_null, "an integer >= 1, or null"),
+    "tasks_per_node": (_positive_int_or_null, "an integer >= 1, or null"),
+    "array_parallelism": (_positive_int_or_null, "an integer >= 1, or null"),
+    "mem_gb": (lambda v: v is None or (_finite(v) and v > 0), "a memory size > 0, or null"),
+}
+
+
+def validate_sweep(hydra_cfg: DictConfig) -> None:
+    """``ConfigError`` for an out-of-range launcher or sweeper setting of a multirun's ``hydra`` node."""
+    launcher = hydra_cfg.get("launcher") or {}
+    for key, (ok, allowed) in LAUNCHER_RULES.items():
+        if key in launcher:
+            _require(ok(launcher[key]), f"hydra.launcher.{key}", launcher[key], allowed)
+    size = (hydra_cfg.get("sweeper") or {}).get("max_batch_size")
+    _require(_positive_int_or_null(size), "hydra.sweeper.max_batch_size", size, "an integer >= 1, or null")

@@ -28,3 +28,7 @@ class SingularPolicyError(PbaBenchError, ValueError):
 
 class NoRunsError(PbaBenchError, ValueError):
     """A report found no complete training runs to report."""
+
+
+class DamagedRunError(PbaBenchError, ValueError):
+    """A run folder's record is damaged: the message names the file and what is wrong with it."""

@@ -6,15 +6,26 @@ A run directory holds ``config.yaml`` (resolved), Hydra's ``.hydra/``, ``curve.c
 
 from __future__ import annotations
 
+import gzip
+import io
 import json
 import os
+from collections.abc import Callable
 from pathlib import Path
+from typing import Any
 
 import pandas as pd
+
+from pba_bench.errors import DamagedRunError
 
 CURVE = "curve.csv"
 SUMMARY = "summary.json"
 CONFIG = "config.yaml"
+# Left by scripts/write_manifest.py where it removed a run's curve on purpose (committed results
+# keep some sweeps' summaries only): such a run is complete without its curve.
+PRUNED = "curve.pruned"
+PRUNED_TEXT = ("curve.csv of this run was removed on purpose by scripts/write_manifest.py (this folder keeps "
+               "the summaries of this sweep only); summary.json holds its statistics\n")
 
 
 def write_atomic(path: Path, text: str) -> None:
@@ -47,9 +58,57 @@ def write_json(path: Path, obj: dict) -> None:
     write_atomic(path, json.dumps(obj, indent=2, sort_keys=False) + "\n")
 
 
-def read_summary(run_dir: Path) -> dict | None:
-    """The run's summary, or None if the run is not complete."""
-    p = Path(run_dir) / SUMMARY
-    if not p.is_file():
-        return None
-    return json.loads(p.read_text())
+def read_record_file(path: Path, parse: Callable[[bytes], Any]) -> Any:
+    """``parse(bytes)`` of one file of a run record; ``DamagedRunError`` naming the file and what is
+    wrong: missing, a directory, empty, or unreadable (``parse`` raised)."""
+    path = Path(path)
+    if path.is_dir():
+        raise DamagedRunError(f"{path.name} is a directory")
+    if not path.is_file():
+        raise DamagedRunError(f"{path.name} missing")
+    data = path.read_bytes()
+    if not data.strip():
+        raise DamagedRunError(f"{path.name} is empty")
+    try:
+        return parse(data)
+    except Exception as exc:  # any parser's error means the same: the bytes are not what we wrote
+        raise DamagedRunError(f"{path.name} unreadable ({type(exc).__name__})") from None
+
+
+def _json_object(data: bytes) -> dict:
+    obj = json.loads(data)
+    if not isinstance(obj, dict):
+        raise ValueError("not a JSON object")
+    return obj
+
+
+def read_summary(run_dir: Path) -> dict:
+    """The run's ``summary.json`` as a dict; ``DamagedRunError`` if missing or damaged."""
+    return read_record_file(Path(run_dir) / SUMMARY, _json_object)
+
+
+def curve_path(run_dir: Path) -> Path:
+    """``curve.csv``, or its gzip-packed ``curve.csv.gz`` when only that exists (committed results)."""
+    plain = Path(run_dir) / CURVE
+    packed = plain.with_name(CURVE + ".gz")
+    return packed if not plain.exists() and packed.is_file() else plain
+
+
+def curve_pruned(run_dir: Path) -> bool:
+    """True if the run's curve was removed on purpose (a ``curve.pruned`` marker and no curve)."""
+    return (Path(run_dir) / PRUNED).is_file() and not curve_path(run_dir).exists()
+
+
+def curve_bytes(run_dir: Path) -> bytes:
+    """The stored curve's CSV bytes (plain or gzip-packed); ``DamagedRunError`` if missing or damaged."""
+    path = curve_path(run_dir)
+    return read_record_file(path, gzip.decompress if path.suffix == ".gz" else bytes)
+
+
+def read_curve(run_dir: Path) -> pd.DataFrame:
+    """The stored curve as a table; ``DamagedRunError`` if missing or unreadable."""
+    data = curve_bytes(run_dir)
+    try:
+        return pd.read_csv(io.BytesIO(data))
+    except Exception as exc:
+        raise DamagedRunError(f"{CURVE} unreadable ({type(exc).__name__})") from None

@@ -54,7 +54,7 @@ class Potential:
 
     path: str
     kind: str
-    fn: Callable = field(compare=False)
+    fn: Callable  # compared by identity: one function per path, and a cache key that cannot mix two
     kwargs: tuple[tuple[str, Any], ...] = ()
     key: str = "scheme.potential"  # what errors name: the config key, or "" for a wrapper's function
 

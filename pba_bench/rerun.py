@@ -3,14 +3,14 @@ and check that the new results match the stored ones bit for bit (on the same pl
 
 A training run compares ``curve.csv`` (or its gzip-packed ``curve.csv.gz``); with ``--episodes K``
 only the first K episodes are retrained and compared with the stored curve's first K rows (a
-run's early episodes never depend on how many follow). An experiment run (``experiment=...``)
-compares its ``summary.json`` without the timing.
+run's early episodes never depend on how many follow). An experiment run (``experiment=...``),
+or a run whose curve was pruned from committed results, compares its ``summary.json`` without
+the timing.
 """
 
 from __future__ import annotations
 
 import argparse
-import gzip
 import hashlib
 import json
 import sys
@@ -18,15 +18,7 @@ import tempfile
 from pathlib import Path
 
 from pba_bench import build, files, runner
-
-
-def stored_curve(run_dir: Path) -> bytes | None:
-    """The stored curve's bytes (``curve.csv`` or its gzip-packed ``curve.csv.gz``), or None."""
-    plain = run_dir / files.CURVE
-    if plain.is_file():
-        return plain.read_bytes()
-    packed = plain.with_name(files.CURVE + ".gz")
-    return gzip.decompress(packed.read_bytes()) if packed.is_file() else None
+from pba_bench.errors import PbaBenchError
 
 
 def _first_rows(csv: bytes, k: int) -> bytes:
@@ -41,24 +33,18 @@ def _without_timing(summary: dict) -> dict:
 def rerun(run_dir: Path, episodes: int | None = None) -> tuple[bool, str]:
     """Retrain ``run_dir`` from its ``config.yaml`` in a temp folder; (match, one-line message).
 
-    ``episodes``: retrain only that many and compare the stored curve's first rows.
+    ``episodes``: retrain only that many and compare the stored curve's first rows. A damaged
+    record raises ``DamagedRunError`` naming the file (before any training).
     """
-    config_path = run_dir / files.CONFIG
-    if not config_path.is_file():
-        return False, f"{run_dir}: no config.yaml to rerun from"
-    cfg, _ = build.read_recorded(config_path)
-    if cfg.task != "train":
+    cfg, _ = build.read_recorded(run_dir / files.CONFIG)
+    if cfg.task != "train" or files.curve_pruned(run_dir):  # nothing but the summary to compare
         stored = files.read_summary(run_dir)
-        if stored is None:
-            return False, f"{run_dir}: no summary.json to compare with"
         with tempfile.TemporaryDirectory() as tmp:
             got = runner.run(cfg, Path(tmp))
         if _without_timing(json.loads(json.dumps(got))) == _without_timing(stored):
             return True, f"{run_dir}: summary.json matches (timing aside)"
         return False, f"{run_dir}: summary.json DIFFERS from the stored one"
-    expected = stored_curve(run_dir)
-    if expected is None:
-        return False, f"{run_dir}: no curve.csv to compare with"
+    expected = files.curve_bytes(run_dir)
     if episodes is not None:
         cfg.episodes = min(episodes, int(cfg.episodes))
         expected = _first_rows(expected, int(cfg.episodes))
@@ -84,7 +70,9 @@ def main(argv: list[str] | None = None) -> None:
     for run_dir in args.run_dirs:
         try:
             match, message = rerun(run_dir, args.episodes)
-        except Exception as exc:  # a user's folder: say what failed, keep going
+        except PbaBenchError as exc:  # a damaged record, a config this code rejects: one line, go on
+            match, message = False, f"{run_dir}: cannot rerun: {exc}"
+        except Exception as exc:  # anything else in a user's folder: say what failed, keep going
             match, message = False, f"{run_dir}: cannot rerun ({type(exc).__name__}: {exc})"
         ok &= match
         print(message)

@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import shutil
 import time
 from collections.abc import Callable
 from pathlib import Path
@@ -55,9 +56,13 @@ def convergence(env, result: RunResult) -> tuple[dict, int | None]:
 
 def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
     """Make ``run_dir`` ready: no stale summary (which would mark a half-rewritten run complete),
-    no stale temp files, the resolved config written."""
+    nothing in the way of the record's files (a damaged folder may hold a directory there), no
+    stale temp files, the resolved config written."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
+    for name in (files.SUMMARY, files.CURVE, files.CONFIG):
+        if (run_dir / name).is_dir():
+            shutil.rmtree(run_dir / name)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
     files.remove_stale_temporaries(run_dir)
     files.write_atomic(run_dir / files.CONFIG, build.record_text(cfg))
@@ -76,8 +81,8 @@ def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: di
 
 
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
-    """Validate ``cfg``, run its task, and write the run directory; returns the summary written."""
-    config_mod.validate(cfg)
+    """Check ``cfg`` (``build.check``), run its task, and write the run directory; returns the summary written."""
+    build.check(cfg)
     env, scheme, algo = build.to_objects(cfg)
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
@@ -105,7 +110,7 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     ``.hydra/`` record a solo run would have (``config.yaml``, ``overrides.yaml``).
     """
     for cfg, _, _ in members:
-        config_mod.validate(cfg)
+        build.check(cfg)
     sweep.check_batch([cfg for cfg, _, _ in members])
     objects = [build.to_objects(cfg) for cfg, _, _ in members]
     dirs = []

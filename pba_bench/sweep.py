@@ -1,8 +1,9 @@
 """Run identity and completeness: what the sweeper needs to resume a sweep.
 
-A stored run is complete when its ``summary.json`` exists and its stored resolved ``config.yaml``
-equals the config the sweep would run now (keys that do not change results are ignored) and was
-computed with the same numerics version.
+A stored run is complete when its record is intact (``summary.json`` and ``config.yaml`` parse, the
+config matches its checksum, the curve has the expected columns and one row per episode), its
+stored resolved config equals the config the sweep would run now (keys that do not change
+results are ignored) and it was computed with the same numerics version.
 """
 
 from __future__ import annotations
@@ -12,7 +13,8 @@ from pathlib import Path
 from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import build, files
-from pba_bench.errors import BatchMismatchError, SweepMismatchError
+from pba_bench.errors import BatchMismatchError, DamagedRunError, SweepMismatchError
+from pba_bench.trainers.result import columns_for
 
 # Keys that name or present a run but never change what it computes.
 NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec")
@@ -52,16 +54,50 @@ def differing_keys(stored: dict, wanted: dict) -> list[str]:
     return sorted(k for k in a.keys() | b.keys() if a.get(k, "<missing>") != b.get(k, "<missing>"))
 
 
-def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
-    """True if ``run_dir`` holds a finished run of ``cfg``; raises ``SweepMismatchError`` if of another.
+NOT_STARTED = "not started"  # no summary.json and no curve: never started, or interrupted in training
+SUMMARY_KEYS = ("status", "episodes", "env_steps", "mean_return_first_100", "success_rate_last_50",
+                "converged", "episodes_to_converge")  # what a training run's summary always holds
 
-    A folder without ``summary.json`` (never started, or interrupted) is incomplete.
+
+def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
+    """``DamagedRunError`` naming the first damaged part of a finished run of ``cfg``."""
+    if cfg.task != "train":
+        return
+    lacking = [k for k in SUMMARY_KEYS if k not in summary]
+    if lacking:
+        raise DamagedRunError(f"{files.SUMMARY} lacks {', '.join(lacking)}")
+    episodes = int(cfg.episodes)
+    if summary["episodes"] != episodes:
+        raise DamagedRunError(f"{files.SUMMARY} says {summary['episodes']} episodes, the config {episodes}")
+    if files.curve_pruned(run_dir):
+        return
+    curve = files.read_curve(run_dir)
+    expected = ["episode", *columns_for(cfg.env.name)]
+    if list(curve.columns) != expected:
+        raise DamagedRunError(f"{files.CURVE} has columns {list(curve.columns)}, expected {expected}")
+    if len(curve) != episodes or curve.isna().to_numpy().any() or \
+            curve["episode"].tolist() != list(range(1, episodes + 1)):
+        raise DamagedRunError(f"{files.CURVE} has {len(curve)} rows or gaps, expected episodes 1..{episodes}")
+
+
+def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
+    """Why ``run_dir`` does not hold a finished run of ``cfg``: None if it does; ``NOT_STARTED``
+    if it has no ``summary.json`` and no curve; otherwise the damage found (the run is to be
+    repaired by retraining it in place).
+
+    Raises ``SweepMismatchError`` if it holds an intact finished run of another config or
+    numerics version.
     """
     run_dir = Path(run_dir)
-    if files.read_summary(run_dir) is None:
-        return False
-    stored_path = run_dir / files.CONFIG
-    stored, record = build.read_recorded(stored_path) if stored_path.is_file() else ({}, dict(build.UNVERSIONED))
+    if not (run_dir / files.SUMMARY).exists():
+        if cfg.task != "train" or not files.curve_path(run_dir).exists():
+            return NOT_STARTED
+        return f"{files.SUMMARY} missing"
+    try:
+        summary = files.read_summary(run_dir)
+        stored, record = build.read_recorded(run_dir / files.CONFIG)
+    except DamagedRunError as exc:
+        return str(exc)
     stored = result_config(stored)
     if record["numerics_version"] != build.numerics_version(cfg):
         raise SweepMismatchError(
@@ -77,7 +113,16 @@ def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
         raise SweepMismatchError(
             f"{run_dir} holds a complete run made with a different config ({shown}); choose a new "
             f"name=... for this sweep, or pass resume=false to retrain it in place")
-    return True
+    try:  # the same config: now its summary and curve must be whole
+        _check_record(run_dir, cfg, summary)
+    except DamagedRunError as exc:
+        return str(exc)
+    return None
+
+
+def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
+    """True if ``run_dir`` holds an intact finished run of ``cfg`` (see ``incomplete_reason``)."""
+    return incomplete_reason(run_dir, cfg) is None
 
 
 def _shared(cfg: DictConfig) -> dict:

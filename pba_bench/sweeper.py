@@ -20,7 +20,7 @@ from hydra.errors import HydraException
 from hydra.types import HydraContext
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from pba_bench import config, files, sweep
+from pba_bench import build, config, files, sweep
 
 SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set for the jobs, so that each can print [k/N]
 
@@ -44,6 +44,7 @@ def expand(overrides: list[Override]) -> list[list[str]]:
 def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, params: dict[str, str],
           max_batch_size: int | None, arguments: list[str]) -> list:
     """Run a multirun: validate every job, skip complete runs, pack, launch; the launchers' returns."""
+    config.validate_sweep(sweep_config.hydra)
     parser = OverridesParser.create(config_loader=hydra_context.config_loader)
     all_jobs = expand(parser.parse_overrides([f"{k}={v}" for k, v in params.items()] + list(arguments)))
     pending = []  # (overrides, composed task config, run directory)
@@ -52,8 +53,11 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
         run_dir = Path(cfg.hydra.sweep.dir) / str(cfg.hydra.sweep.subdir)
         with open_dict(cfg):
             del cfg["hydra"]
-        config.validate(cfg)
-        if not (cfg.resume and sweep.is_complete(run_dir, cfg)):
+        build.check(cfg)
+        reason = sweep.incomplete_reason(run_dir, cfg) if cfg.resume else sweep.NOT_STARTED
+        if reason is not None:
+            if reason != sweep.NOT_STARTED:
+                print(f"pba-bench: repairing {run_dir.resolve()}: {reason}", flush=True)
             pending.append((list(job), cfg, run_dir.resolve()))
     skipped = len(all_jobs) - len(pending)
     if skipped:

@@ -3,8 +3,9 @@
 Records the command, git commit, package versions, machine and wall time, and the SHA-256 of
 every kept curve.csv (of its uncompressed bytes). Kept curves are gzipped (fixed mtime, so the
 bytes are reproducible: ``pba-bench-report`` and ``pba-bench-rerun`` read either form); curves of
-the other sweeps, and the sweeps' packing specs in ``.batches/*.yaml``, are removed: the
-summaries, configs and ``.hydra/`` records stay.
+the other sweeps are removed, each leaving a ``curve.pruned`` marker (the run stays complete for a
+resumed sweep, and ``pba-bench-rerun`` compares its summary), and so are the sweeps' packing specs
+in ``.batches/*.yaml``: the summaries, configs and ``.hydra/`` records stay.
 """
 
 from __future__ import annotations
@@ -17,6 +18,8 @@ import os
 import platform
 import subprocess
 from pathlib import Path
+
+from pba_bench import files
 
 PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf", "numba", "scipy",
             "pandas", "matplotlib", "stable-baselines3")
@@ -59,6 +62,8 @@ def main() -> None:
             curves.append(f"  {rel}: {hashlib.sha256(data).hexdigest()}")
             with open(curve.with_name("curve.csv.gz"), "wb") as f:
                 f.write(gzip.compress(data, mtime=0))
+        else:  # so that a resumed sweep and the report know the curve is gone on purpose
+            curve.with_name(files.PRUNED).write_text(files.PRUNED_TEXT)
         curve.unlink()
     for spec in out.rglob(".batches/*.yaml"):
         spec.unlink()

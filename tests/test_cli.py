@@ -127,7 +127,7 @@ def test_algo_that_cannot_train_env_is_rejected():
     from pba_bench import config
 
     cfg = OmegaConf.create({"algo": {"name": "ac_tabular", "gamma": 1.0}, "env": {"name": "mountain_car"},
-                            "scheme": {"name": "none"}, "episodes": 1, "task": "train"})
+                            "scheme": {"name": "none"}, "episodes": 1, "task": "train", "seed": 0})
     with pytest.raises(ConfigError, match="algo=ac_tabular"):
         config.validate(cfg)
 

@@ -78,6 +78,7 @@ COMMITTED = [
     ("paper/gridworld_p0.2/env.alias=False,scheme=ahead,seed=0", None),
     ("paper/gridworld_p0.2/env.alias=True,scheme=back,seed=7", None),
     ("lr_sensitivity/gridworld/algo.lr_actor=0.05,env.alias=True,scheme=pbrs,seed=4", None),
+    ("paper/gridworld_pjump/env.p_jump=0.1,scheme=pbrs,seed=3", None),  # curve pruned: the summary is compared
     ("lr_sensitivity/gridworld/algo.lr_actor=0.002,env.alias=False,scheme=none,seed=1", None),
     ("paper/mountain_car/algo=ac_nn,env=mountain_car,scheme=back,seed=0", 2),
     ("paper/mountain_car/algo=ac_nn,env=mountain_car,scheme=ahead,seed=8", 2),
@@ -103,11 +104,19 @@ def test_committed_runs_still_resume_as_complete_and_rerun_bit_for_bit(run, epis
         proc.stdout + proc.stderr
 
 
-@pytest.mark.parametrize("run", ["env.p_jump=0.1,scheme=pbrs,seed=3", "env.p_jump=1.0,scheme=back,seed=49"])
-def test_committed_runs_without_a_kept_curve_still_resume_as_complete(run):
-    run_dir = OUTPUTS / "paper/gridworld_pjump" / run  # the p_jump sweep keeps summaries only
-    overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
-    assert sweep.is_complete(run_dir, compose(overrides))
+def test_runs_whose_curves_were_pruned_are_complete_and_reported_without_a_note(tmp_path):
+    sweep_dir = OUTPUTS / "paper/gridworld_pjump"  # the p_j sweep keeps summaries only
+    runs = ["env.p_jump=0.1,scheme=pbrs,seed=3", "env.p_jump=1.0,scheme=back,seed=49"]
+    for run in runs:
+        overrides = OmegaConf.to_container(OmegaConf.load(sweep_dir / run / ".hydra/overrides.yaml"))
+        assert (sweep_dir / run / "curve.pruned").is_file()
+        assert sweep.is_complete(sweep_dir / run, compose(overrides))
+        shutil.copytree(sweep_dir / run, tmp_path / "runs" / run)
+    proc = subprocess.run([sys.executable, "-m", "pba_bench.report.cli", str(tmp_path / "runs")], capture_output=True,
+                          text=True, timeout=300)
+    assert proc.returncode == 0 and "note" not in proc.stderr, proc.stderr
+    (tmp_path / "runs" / runs[1] / "curve.pruned").unlink()  # without its marker a missing curve is damage
+    assert sweep.incomplete_reason(tmp_path / "runs" / runs[1], compose(overrides)) == "curve.csv missing"
 
 
 def test_rerun_of_an_experiment_detects_a_changed_summary(tmp_path):

@@ -32,12 +32,14 @@ def test_configs_recorded_before_configurable_potentials_still_rerun_and_resume(
     run, legacy = tmp_path / "run", tmp_path / "legacy"
     legacy.mkdir()
     cfg = OmegaConf.load(run / "config.yaml")
-    old = OmegaConf.to_container(cfg)  # the form written up to commit f1ca013
+    old = OmegaConf.to_container(cfg)  # the form written up to commit f1ca013: no record block either
+    del old["record"]
     del old["scheme"]["potential"], old["scheme"]["potential_kwargs"]
     old["env"].update(u0=0.0, u1=0.1, advice_high=0.15)
     OmegaConf.save(OmegaConf.create(old), legacy / "config.yaml")
     for name in ("curve.csv", "summary.json"):
         (legacy / name).write_bytes((run / name).read_bytes())
+    del cfg["record"]
     assert sweep.result_config(upgrade_recorded(OmegaConf.create(old))) == sweep.result_config(cfg)
     assert sweep.is_complete(legacy, cfg)  # a resumed sweep skips it rather than calling it a mismatch
     ok = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(legacy)], capture_output=True, text=True)

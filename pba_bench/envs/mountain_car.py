@@ -23,6 +23,17 @@ MAX_EPISODE_STEPS = 999
 MIN_POSITION, MAX_POSITION, MAX_SPEED, GOAL_POSITION = -1.2, 0.6, 0.07, 0.45
 POWER = 0.0015
 GYM_ACTION_COST = 0.1
+# Where a potential is evaluated before training (build.check): the valley floor at rest, near the
+# goal moving right, at the left wall moving left; as the trainer passes them (float32 observation
+# rows, float64 rows of one clipped action).
+PROBE_OBS = np.array([[-0.5, 0.0], [0.4, 0.05], [MIN_POSITION, -MAX_SPEED]], dtype=np.float32)
+PROBE_ACTIONS = np.array([[0.0], [1.0], [-1.0]])
+
+
+def probe_potential(potential) -> None:
+    """Evaluate a ``potentials.Potential`` at ``PROBE_OBS`` (and ``PROBE_ACTIONS``) as training would:
+    ``PotentialError`` if it raises or returns anything but one finite number there."""
+    potential.many(PROBE_OBS, PROBE_ACTIONS if potential.kind == "action" else None, {})
 
 
 @numba.njit(cache=True)

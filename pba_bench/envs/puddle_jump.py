@@ -187,6 +187,7 @@ class PuddleJumpEnv(gym.Env):
         return obs, float(reward), bool(terminated), False, info
 
 
+@functools.lru_cache(maxsize=256)  # a sweep probes, then trains, many runs of one potential
 def potential_tables(potential: potentials.Potential | None, alias: bool) -> tuple[np.ndarray, np.ndarray]:
     """Tabulate a gridworld potential over true states: (phi_s[s], phi_sa[s, a]), read-only.
 

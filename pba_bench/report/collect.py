@@ -2,7 +2,6 @@
 
 from __future__ import annotations
 
-import json
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -11,8 +10,8 @@ import pandas as pd
 from omegaconf import OmegaConf
 
 from pba_bench import build, files
-from pba_bench.errors import NoRunsError
-from pba_bench.sweep import NON_RESULT_KEYS, flatten
+from pba_bench.errors import DamagedRunError, NoRunsError
+from pba_bench.sweep import NON_RESULT_KEYS, SUMMARY_KEYS, flatten
 
 # Keys that never define a group: the seed is what a group aggregates over.
 NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
@@ -45,10 +44,14 @@ def group_keys(runs: pd.DataFrame) -> list[str]:
     return keys
 
 
-def read_curve(run_dir: Path) -> pd.DataFrame:
-    """A run's curve: ``curve.csv``, or ``curve.csv.gz`` where a results folder was packed to save space."""
-    plain = Path(run_dir) / files.CURVE
-    return pd.read_csv(plain if plain.is_file() else plain.with_name(files.CURVE + ".gz"))
+RECORD_FILES = (files.SUMMARY, files.CONFIG, files.CURVE, files.CURVE + ".gz")
+
+
+def run_dirs(top: Path) -> list[Path]:
+    """Every folder under ``top`` holding a file of a run record (Hydra's ``.hydra/`` and the
+    sweeper's ``.batches/`` aside), sorted."""
+    found = {p.parent for name in RECORD_FILES for p in top.rglob(name)}
+    return sorted(d for d in found if not any(part.startswith(".") for part in d.relative_to(top).parts))
 
 
 def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collection:
@@ -65,30 +68,37 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
         if not top.is_dir():
             problems.append(f"{top}: not a folder")
             continue
-        for summary_path in sorted(top.rglob(files.SUMMARY)):
-            run_dir = summary_path.parent
+        for run_dir in run_dirs(top):
             try:
-                summary = json.loads(summary_path.read_text())
+                summary = files.read_summary(run_dir)
                 recorded, record = build.read_recorded(run_dir / files.CONFIG)
-                config = OmegaConf.to_container(recorded, resolve=True)
-            except Exception as exc:  # user data: report it, keep going
-                problems.append(f"{run_dir}: unreadable summary.json or config.yaml ({type(exc).__name__})")
+            except DamagedRunError as exc:  # user data: name it, keep going
+                unfinished = " (not finished, or damaged)" if str(exc) == f"{files.SUMMARY} missing" else ""
+                problems.append(f"{run_dir}: {exc}{unfinished}; skipped")
                 continue
+            config = OmegaConf.to_container(recorded, resolve=True)
             if config.get("task", "train") != "train":
+                continue
+            lacking = [k for k in SUMMARY_KEYS if k not in summary]
+            if lacking:
+                problems.append(f"{run_dir}: {files.SUMMARY} lacks {', '.join(lacking)}; skipped")
                 continue
             if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
                 continue
             versions.setdefault(config["algo"]["name"], set()).add(record["numerics_version"])
             key = str(run_dir)
             row = {"run": key, **flatten(config), **flatten(summary)}
+            if files.curve_pruned(run_dir):  # removed on purpose: the summary row is all there is
+                rows.append(row)
+                continue
             try:
-                curve = read_curve(run_dir)
+                curve = files.read_curve(run_dir)
                 if "env_return" not in curve or len(curve) != summary.get("episodes") or \
                         not np.isfinite(curve["env_return"].to_numpy(float)).all():
-                    raise ValueError("wrong columns or length")
+                    raise DamagedRunError(f"{files.CURVE} has the wrong columns or length")
                 curves[key] = curve
-            except Exception as exc:
-                problems.append(f"{run_dir}: corrupt or missing curve.csv ({exc}); its summary is used, its curve is not")
+            except (DamagedRunError, ValueError, TypeError) as exc:
+                problems.append(f"{run_dir}: {exc}; its summary is used, its curve is not")
             rows.append(row)
     for algo, seen in sorted(versions.items()):
         if len(seen) > 1:

@@ -12,6 +12,11 @@ CURVE_COLUMNS = ("env_return", "shaped_return", "length", "reached_goal")
 MOUNTAIN_CAR_COLUMNS = CURVE_COLUMNS + ("max_position", "mean_abs_action")
 
 
+def columns_for(env_name: str) -> tuple[str, ...]:
+    """The curve columns (after ``episode``) that every trainer writes for an env."""
+    return MOUNTAIN_CAR_COLUMNS if env_name == "mountain_car" else CURVE_COLUMNS
+
+
 _DTYPES = {"reached_goal": np.bool_, "length": np.int64}  # every other column is float64
 
 

@@ -1,0 +1,93 @@
+"""Every value the config schema allows is either valid or rejected before any work, with one line
+naming the key, the value and what is allowed (the table below), through the CLI as well."""
+
+import subprocess
+import sys
+
+import pytest
+from omegaconf import OmegaConf
+
+from composing import compose
+from pba_bench import build, config
+from pba_bench.errors import ConfigError, PbaBenchError
+
+SEED_RANGE = "an integer in [0, 4294967295]"
+
+REJECTED = [
+    (["seed=-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
+    (["seed=4294967296"], f"seed=4294967296 is not allowed: {SEED_RANGE}"),
+    (["algo=sb3_a2c", "scheme=back", "seed=-5"], f"seed=-5 is not allowed: {SEED_RANGE}"),
+    (["env=mountain_car", "algo=ac_nn", "seed=-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
+    (["episodes=0"], "episodes=0 is not allowed: an integer >= 1"),
+    (["episodes=-3"], "episodes=-3 is not allowed: an integer >= 1"),
+    (["batch_size=0"], "batch_size=0 is not allowed: an integer >= 1"),
+    (["task=fly"], "task=fly is not allowed"),
+    (["algo.lr_actor=0"], "algo.lr_actor=0.0 is not allowed: a finite learning rate > 0"),
+    (["algo.lr_actor=inf"], "algo.lr_actor=inf is not allowed: a finite learning rate > 0"),
+    (["algo.lr_critic=nan"], "algo.lr_critic=nan is not allowed: a finite learning rate > 0"),
+    (["algo.gamma=0"], "algo.gamma=0.0 is not allowed: 0 < gamma <= 1"),
+    (["algo.gamma=1.5"], "algo.gamma=1.5 is not allowed: 0 < gamma <= 1"),
+    (["algo.gamma=nan"], "algo.gamma=nan is not allowed: 0 < gamma <= 1"),
+    (["env.p_jump=nan"], "env.p_jump=nan is not allowed: a probability in [0, 1]"),
+    (["env.p_jump=1.01"], "env.p_jump=1.01 is not allowed: a probability in [0, 1]"),
+    (["env.max_episode_steps=0"], "env.max_episode_steps=0 is not allowed: an integer >= 1"),
+    (["env.converge_window=0"], "env.converge_window=0 is not allowed: an integer >= 1"),
+    (["env.converge_fraction=0"], "env.converge_fraction=0.0 is not allowed: a fraction in (0, 1]"),
+    (["env.default_episodes=0"], "episodes=0 is not allowed: an integer >= 1"),
+    (["scheme.terminal_potential=nan"], "scheme.terminal_potential=nan is not allowed"),
+    (["experiment=soft_q_equivalence", "scheme.terminal_potential=inf"],
+     "scheme.terminal_potential=inf is not allowed: a finite number"),
+    (["+scheme.potential_kwargs.u1=high"], "potential scheme.potential=pba_bench.paper_potentials:puddle_jump_pba"),
+    (["scheme=pbrs", "+scheme.potential_kwargs.u1=nan"], "returned nan"),
+    (["env=mountain_car", "algo=ac_nn", "env.action_cost=inf"], "env.action_cost=inf is not allowed: a finite cost >= 0"),
+    (["env=mountain_car", "algo=ac_nn", "env.converge_min_successes=11"],
+     "env.converge_min_successes=11 is not allowed: an integer in [1, env.converge_window=10]"),
+    (["env=mountain_car", "algo=ac_nn", "algo.hidden=[]"], "algo.hidden=[] is not allowed"),
+    (["algo=soft_q", "scheme=pbrs", "algo.alpha=0"], "algo.alpha=0.0 is not allowed: a finite temperature > 0"),
+    (["algo=soft_q", "scheme=pbrs", "algo.alpha=inf"], "algo.alpha=inf is not allowed: a finite temperature > 0"),
+    (["algo=soft_q", "scheme=pbrs", "algo.lr=1.5"], "algo.lr=1.5 is not allowed: a learning rate in (0, 1]"),
+    (["algo=sb3_a2c", "scheme=back", "algo.policy=NoSuchPolicy"],
+     "algo.policy=NoSuchPolicy is not allowed: one of CnnPolicy, MlpPolicy, MultiInputPolicy"),
+]
+
+
+@pytest.mark.parametrize("overrides, message", REJECTED, ids=[" ".join(o) for o, _ in REJECTED])
+def test_every_rejected_value_names_its_key_and_what_is_allowed(overrides, message):
+    cfg = compose(overrides)
+    with pytest.raises(PbaBenchError) as err:
+        build.check(cfg)
+    assert message in str(err.value)
+    assert "\n" not in str(err.value)
+
+
+def test_the_defaults_of_every_env_and_algo_pass():
+    for overrides in ([], ["env=mountain_car", "algo=ac_nn"], ["algo=soft_q", "scheme=pbrs"],
+                      ["algo=sb3_ppo", "scheme=none"], ["env=mountain_car", "algo=sb3_a2c"]):
+        build.check(compose(overrides))
+
+
+@pytest.mark.parametrize("args, message", [
+    (["seed=-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
+    (["-m", "seed=0,-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
+    (["env=mountain_car", "algo=ac_nn", "seed=-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
+    (["-m", "hydra/launcher=parallel", "hydra.launcher.n_jobs=0", "seed=0,1"],
+     "hydra.launcher.n_jobs=0 is not allowed: a number of workers other than 0"),
+    (["-m", "hydra/launcher=slurm", "hydra.launcher.timeout_min=0", "seed=0,1"],
+     "hydra.launcher.timeout_min=0 is not allowed: an integer >= 1"),
+    (["-m", "hydra.sweeper.max_batch_size=0", "seed=0,1"],
+     "hydra.sweeper.max_batch_size=0 is not allowed: an integer >= 1, or null"),
+    (["batch_spec=/no/such/spec.yaml"], "batch_spec=/no/such/spec.yaml is not allowed: it is set by the sweeper"),
+])
+def test_through_the_cli_bad_values_are_one_line_and_nothing_trains(tmp_path, args, message):
+    proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", *args, "episodes=3"], cwd=tmp_path,
+                          capture_output=True, text=True, timeout=300)
+    assert proc.returncode == 2, proc.stderr
+    assert proc.stderr.strip().splitlines() == [f"pba-bench: error: {message}"] or \
+        (len(proc.stderr.strip().splitlines()) == 1 and message in proc.stderr), proc.stderr
+    assert not list(tmp_path.rglob("curve.csv"))
+
+
+def test_config_error_is_a_pba_bench_error():
+    assert issubclass(ConfigError, PbaBenchError)
+    with pytest.raises(ConfigError):
+        config.validate(OmegaConf.merge(compose([]), {"seed": -1}))
