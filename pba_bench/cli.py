@@ -75,15 +75,17 @@ def _progress_name(cfg: DictConfig) -> str:
     return f"{cfg.env.name} {cfg.scheme.name} {cfg.algo.name} seed={cfg.seed}"
 
 
-def task(cfg: DictConfig) -> dict:
-    """Hydra task: train one run into Hydra's output directory and print a one-line summary."""
+def task(cfg: DictConfig) -> dict | list[dict]:
+    """Hydra task: train one run (or a packed job's runs) into Hydra's output directory and print
+    a one-line summary of each."""
     hc = HydraConfig.get()
-    if cfg.batch_spec:
-        with one_line_errors():
+    # A single run reports an error in one line here. In a sweep it stays an exception: Hydra
+    # records the job as failed, the other jobs go on, and the sweeper reports it in one line.
+    with one_line_errors() if hc.mode == RunMode.RUN else contextlib.nullcontext():
+        if cfg.batch_spec:
             return _run_packed(cfg.batch_spec)
-    run_dir = Path(hc.runtime.output_dir)
-    show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
-    with one_line_errors():
+        run_dir = Path(hc.runtime.output_dir)
+        show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
         # disable=None: tqdm shows the bar only on a terminal.
         with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
                   file=sys.stderr, desc=str(cfg.scheme.name)) as bar:

@@ -32,3 +32,7 @@ class NoRunsError(PbaBenchError, ValueError):
 
 class DamagedRunError(PbaBenchError, ValueError):
     """A run folder's record is damaged: the message names the file and what is wrong with it."""
+
+
+class JobFailedError(PbaBenchError):
+    """Jobs of a sweep failed or were killed; the runs of the other jobs are kept."""

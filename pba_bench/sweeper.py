@@ -2,7 +2,9 @@
 validate every job, skip the complete ones, pack compatible runs, then launch the rest.
 
 A bad value anywhere in the sweep, or a stored run made with another config or numerics version,
-stops it before the first job trains. Skipping happens here, before launch, so a cluster launcher
+stops it before the first job trains. A job that fails is reported in one line after every job
+has run (the others' runs are kept); a cluster job killed without a result (time limit, memory,
+scancel) stops the sweep with one line naming why. Skipping happens here, before launch, so a cluster launcher
 never receives a finished run. The Hydra plugin (``hydra_plugins.pba_bench_sweeper``) is a thin
 shell that calls ``run``.
 """
@@ -11,16 +13,20 @@ from __future__ import annotations
 
 import itertools
 import os
+import re
+import sys
 from pathlib import Path
 from typing import Any
 
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
+from hydra.core.utils import JobStatus
 from hydra.types import HydraContext
 from omegaconf import DictConfig, OmegaConf, open_dict
 
 from pba_bench import build, config, files, sweep
+from pba_bench.errors import JobFailedError, PbaBenchError
 
 SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set for the jobs, so that each can print [k/N]
 
@@ -69,13 +75,68 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
     jobs = pack(pending, sweep_dir.resolve() / ".batches")
     os.environ[SWEEP_SIZE_ENV] = str(len(jobs))
     batch = max_batch_size or max(1, len(jobs))
-    returns = []
+    returns, failures = [], []
     for start in range(0, len(jobs), batch):
-        results = launcher.launch(jobs[start:start + batch], initial_job_idx=start)
-        for r in results:
-            _ = r.return_value  # re-raises a job's exception
+        try:
+            results = launcher.launch(jobs[start:start + batch], initial_job_idx=start)
+        except Exception as exc:  # a cluster job came back without a result: killed, cancelled, lost
+            raise JobFailedError(ended_without_result(exc)) from None
+        for index, r in enumerate(results, start=start + 1):
+            if r.status == JobStatus.FAILED:
+                failures.append(f"pba-bench: job {index}/{len(jobs)} ({shown_overrides(r.overrides)}) failed: "
+                                f"{failure_line(r._return_value)}")  # return_value would print, then raise
         returns.append(results)
+    if failures:
+        print("\n".join(failures), file=sys.stderr, flush=True)
+        raise JobFailedError(f"{len(failures)} of {len(jobs)} jobs failed (above); the runs of the other jobs "
+                             "are kept: fix the cause and rerun the same command to train what is missing")
     return returns
+
+
+HIDDEN_OVERRIDES = ("batch_spec=", "hydra.sweep.subdir=")  # the sweeper's own, not the user's
+
+
+def shown_overrides(overrides: list[str]) -> str:
+    """A job's overrides as the user typed them (the packing ones left out)."""
+    return " ".join(o for o in overrides if not o.startswith(HIDDEN_OVERRIDES))
+
+
+# Why a cluster job was killed, from the error its launcher reports: submitit names the Slurm
+# state and quotes the job's error stream, where slurmstepd says why it killed it (a memory kill
+# by the accounting poller leaves the state FAILED, hence the text patterns); a time limit comes
+# back from the job itself, which submitit warns before the limit and then gives up requeueing.
+KILLED = ((r"state: OUT_OF_MEMORY|exceeded memory limit", "it ran out of memory (hydra.launcher.mem_gb)"),
+          (r"state: TIMEOUT|DUE TO TIME LIMIT|timed-out too many times",
+           "it reached its time limit (hydra.launcher.timeout_min)"),
+          (r"state: CANCELLED|CANCELLED AT", "it was cancelled (scancel)"),
+          (r"state: NODE_FAIL", "its node failed"),
+          (r"state: PREEMPTED", "it was preempted"))
+
+
+def _why_killed(text: str) -> str | None:
+    why = next((reason for pattern, reason in KILLED if re.search(pattern, text, flags=re.I)), None)
+    state = re.search(r"state: ([A-Z_]+)", text)
+    return f"{why} (Slurm state {state.group(1)})" if why and state else why
+
+
+def failure_line(exc: BaseException) -> str:
+    """One line for the exception a job raised: ours as it is, a cluster's kill by its reason,
+    anything else with its type."""
+    if isinstance(exc, PbaBenchError):
+        return str(exc)
+    why = _why_killed(str(exc))
+    if why:
+        return why
+    first = (str(exc).strip().splitlines() or [""])[0]
+    return f"{type(exc).__name__}: {first} (run that job alone to see the traceback)"
+
+
+def ended_without_result(exc: BaseException) -> str:
+    """One line for a launcher's error about a job that never returned a result."""
+    state = re.search(r"state: ([A-Z_]+)", str(exc))
+    what = _why_killed(str(exc)) or (f"Slurm state {state.group(1)}" if state else failure_line(exc))
+    return (f"a cluster job ended without a result: {what}; the runs of jobs that finished are kept: "
+            "rerun the same command to train what is missing")
 
 
 def pack(pending: list, spec_dir: Path) -> list[list[str]]:
