@@ -14,9 +14,9 @@ from pathlib import Path
 
 import hydra
 from hydra.core.hydra_config import HydraConfig
+from hydra.core.plugins import Plugins
 from hydra.errors import HydraException, MissingConfigException
 from hydra.types import RunMode
-from hydra.core.plugins import Plugins
 from omegaconf import DictConfig, OmegaConf
 from omegaconf.errors import OmegaConfBaseException
 from tqdm import tqdm
@@ -100,8 +100,8 @@ def task(cfg: DictConfig) -> dict | list[dict]:
 def one_line_errors() -> Iterator[None]:
     """Turn a ``PbaBenchError`` or a Hydra/OmegaConf config error into one line on stderr, exit 2.
 
-    Used around the whole app and inside the task function: there, SystemExit passes Hydra's job
-    wrapper untouched, so the user sees only this line.
+    Used around the whole app and inside a single run's task function: there, SystemExit passes
+    Hydra's job wrapper untouched, so the user sees only this line.
     """
     try:
         yield

@@ -99,16 +99,18 @@ def curve_pruned(run_dir: Path) -> bool:
     return (Path(run_dir) / PRUNED).is_file() and not curve_path(run_dir).exists()
 
 
+def _unpacker(path: Path) -> Callable[[bytes], bytes]:
+    return gzip.decompress if path.suffix == ".gz" else bytes
+
+
 def curve_bytes(run_dir: Path) -> bytes:
     """The stored curve's CSV bytes (plain or gzip-packed); ``DamagedRunError`` if missing or damaged."""
     path = curve_path(run_dir)
-    return read_record_file(path, gzip.decompress if path.suffix == ".gz" else bytes)
+    return read_record_file(path, _unpacker(path))
 
 
 def read_curve(run_dir: Path) -> pd.DataFrame:
     """The stored curve as a table; ``DamagedRunError`` if missing or unreadable."""
-    data = curve_bytes(run_dir)
-    try:
-        return pd.read_csv(io.BytesIO(data))
-    except Exception as exc:
-        raise DamagedRunError(f"{CURVE} unreadable ({type(exc).__name__})") from None
+    path = curve_path(run_dir)
+    unpack = _unpacker(path)
+    return read_record_file(path, lambda data: pd.read_csv(io.BytesIO(unpack(data))))
