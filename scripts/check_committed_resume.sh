@@ -1,0 +1,30 @@
+#!/usr/bin/env bash
+# Resume every committed sweep under outputs/ on a copy, with the command that made it: each must
+# print "N of N runs already complete, skipped; launching 0" (a copy, because a resume rewrites the
+# sweep's multirun.yaml and report). Run after a change to configs, records or numerics.
+#   bash scripts/check_committed_resume.sh      (about 10 minutes, most of it composing 2,000 jobs)
+set -euo pipefail
+cd "$(dirname "$0")/.."
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+SCHEMES="scheme=none,pbrs,ahead,back"
+status=0
+resume() {  # resume SWEEP_FOLDER OVERRIDES...
+  local from=$1 copy
+  shift
+  copy="$WORK/$(echo "$from" | tr / _)"
+  cp -r "$from" "$copy"
+  echo "== $from"
+  out=$(pba-bench -m "$@" hydra.sweep.dir="$copy" 2>&1 | grep -E "already complete|error|repairing" || true)
+  echo "$out"
+  echo "$out" | grep -q "launching 0$" || status=1
+}
+resume outputs/paper/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-29 batch_size=60
+resume outputs/paper/mountain_car_cost1 env=mountain_car algo=ac_nn $SCHEMES seed=0-9 env.action_cost=1.0 batch_size=20
+resume outputs/paper/gridworld_p0.2 $SCHEMES seed=0-49 env.alias=true,false
+resume outputs/paper/gridworld_pjump env.p_jump=0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0 $SCHEMES seed=0-49
+resume outputs/sb3_mountain_car env=mountain_car algo=sb3_a2c scheme=none,pbrs,back seed=0-9 batch_size=5
+resume outputs/lr_sensitivity/gridworld $SCHEMES seed=0-19 algo.lr_actor=0.2,0.05,0.01,0.002 env.alias=true,false
+resume outputs/lr_sensitivity/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-19 \
+  algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120
+exit $status
