@@ -3,4 +3,4 @@
 Importing the package loads nothing heavy; ``pba_bench.envs`` registers the gymnasium envs.
 """
 
-__version__ = "0.1.0"
+__version__ = "0.2.0"
