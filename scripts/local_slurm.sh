@@ -15,7 +15,7 @@ DBD_CONF=/etc/slurm/slurmdbd.conf
 PACKAGES="slurmctld slurmd slurm-client slurmdbd munge mariadb-server"
 MARK="# written by pba-bench scripts/local_slurm.sh"
 
-running() { [ -f "$1" ] && kill -0 "$(cat "$1")" 2>/dev/null; }
+running() { [ -f "$1" ] && kill -0 "$(cat "$1" 2>/dev/null)" 2>/dev/null; }
 
 install_packages() {
   local tool missing=""
