@@ -29,6 +29,7 @@ from pba_bench.errors import DamagedRunError
 # carry no record block and are version 1.
 NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 1, "sb3_a2c": 1, "sb3_ppo": 1}
 RECORD_KEY = "record"
+RECORD_FIELDS = {"numerics_version", "package_version", "config_sha256"}
 UNVERSIONED = {"numerics_version": 1, "package_version": None}
 
 
@@ -63,7 +64,10 @@ def read_recorded(path: Path) -> tuple[DictConfig, dict]:
         record = dict(UNVERSIONED)
     else:
         record = OmegaConf.to_container(record) if isinstance(record, DictConfig) else {}
-        if record.get("config_sha256") != _digest(OmegaConf.to_yaml(cfg)):
+        if not RECORD_FIELDS <= record.keys():
+            raise DamagedRunError(f"{files.CONFIG} has an incomplete record block (lacks "
+                                  f"{', '.join(sorted(RECORD_FIELDS - record.keys()))})")
+        if record["config_sha256"] != _digest(OmegaConf.to_yaml(cfg)):
             raise DamagedRunError(f"{files.CONFIG} does not match its record's checksum (truncated or edited)")
     try:
         return upgrade_recorded(cfg), record

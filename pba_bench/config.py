@@ -232,17 +232,16 @@ def _validate_sb3(cfg: DictConfig) -> None:
 
 # Launcher keys (hydra.launcher.<key>) pba-bench checks before a sweep launches anything: the
 # launchers themselves fail late, with tracebacks, on these.
-def _positive_int(v: Any) -> bool:
-    return isinstance(v, int) and not isinstance(v, bool) and v >= 1
+def _is_int(v: Any) -> bool:
+    return isinstance(v, int) and not isinstance(v, bool)
 
 
 def _positive_int_or_null(v: Any) -> bool:  # null: the launcher's own default
-    return v is None or _positive_int(v)
+    return v is None or (_is_int(v) and v >= 1)
 
 
 LAUNCHER_RULES = {
-    "n_jobs": (lambda v: isinstance(v, int) and not isinstance(v, bool) and v != 0,
-               "a number of workers other than 0 (-1: one per core)"),
+    "n_jobs": (lambda v: _is_int(v) and v != 0, "a number of workers other than 0 (-1: one per core)"),
     "timeout_min": (_positive_int_or_null, "an integer >= 1, or null"),
     "cpus_per_task": (_positive_int_or_null, "an integer >= 1, or null"),
     "nodes": (_positive_int_or_null, "an integer >= 1, or null"),

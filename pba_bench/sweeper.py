@@ -48,7 +48,7 @@ def expand(overrides: list[Override]) -> list[list[str]]:
 
 
 def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, params: dict[str, str],
-          max_batch_size: int | None, arguments: list[str]) -> list:
+        max_batch_size: int | None, arguments: list[str]) -> list:
     """Run a multirun: validate every job, skip complete runs, pack, launch; the launchers' returns."""
     config.validate_sweep(sweep_config.hydra)
     parser = OverridesParser.create(config_loader=hydra_context.config_loader)

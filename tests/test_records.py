@@ -170,3 +170,17 @@ def test_the_batched_trainer_itself_refuses_members_of_different_networks():
         members = [ac_nn.Member("none", AcNNConfig(), 0), ac_nn.Member("none", other, 1)]
         with pytest.raises(BatchMismatchError, match=f"algo.{key}"):
             ac_nn.train_batch(env, members, 1)
+
+
+def test_a_damaged_record_block_is_named_not_trusted(tmp_path):
+    from pba_bench.errors import DamagedRunError
+
+    run_cli(tmp_path, "episodes=3", "hydra.run.dir=run")
+    path = tmp_path / "run/config.yaml"
+    text = path.read_text()
+    path.write_text(text.replace("  numerics_version: 1\n", ""))
+    with pytest.raises(DamagedRunError, match="incomplete record block \\(lacks numerics_version\\)"):
+        build.read_recorded(path)
+    path.write_text(text.replace("p_jump: 0.2", "p_jump: 0.3"))
+    with pytest.raises(DamagedRunError, match="does not match its record's checksum"):
+        build.read_recorded(path)
