@@ -15,7 +15,12 @@ DBD_CONF=/etc/slurm/slurmdbd.conf
 PACKAGES="slurmctld slurmd slurm-client slurmdbd munge mariadb-server"
 MARK="# written by pba-bench scripts/local_slurm.sh"
 
-running() { [ -f "$1" ] && kill -0 "$(cat "$1" 2>/dev/null)" 2>/dev/null; }
+running() {  # running NAME PIDFILE: the pid file names a live process called NAME (not a zombie, not a reused pid)
+  local pid
+  pid=$(cat "$2" 2>/dev/null) || return 1
+  [ -n "$pid" ] && [ "$(cat "/proc/$pid/comm" 2>/dev/null)" = "$1" ] \
+    && [ "$(awk '{print $3}' "/proc/$pid/stat" 2>/dev/null)" != Z ]
+}
 
 install_packages() {
   local tool missing=""
@@ -99,7 +104,7 @@ wait_for() {  # wait_for WHAT COMMAND...: up to 30 s for COMMAND to succeed
 start_database() {
   mkdir -p /run/mysqld
   chown mysql:mysql /run/mysqld
-  if ! running /run/mysqld/mysqld.pid; then
+  if ! running mariadbd /run/mysqld/mysqld.pid; then
     (nohup mariadbd --user=mysql --pid-file=/run/mysqld/mysqld.pid >"$STATE/mariadb.log" 2>&1 &)
   fi
   wait_for "MariaDB" mariadb -e "SELECT 1"
@@ -114,19 +119,19 @@ start() {
   write_config
   mkdir -p /run/munge
   chown munge:munge /run/munge
-  if ! running /run/munge/munged.pid; then
+  if ! running munged /run/munge/munged.pid; then
     runuser -u munge -- munged
   fi
   start_database
-  if ! running "$STATE/slurmdbd.pid"; then
+  if ! running slurmdbd "$STATE/slurmdbd.pid"; then
     slurmdbd
   fi
   wait_for "slurmdbd" sacctmgr -n list cluster
   sacctmgr -i -Q add cluster pba >/dev/null 2>&1 || true  # already there on a second start
-  if ! running "$STATE/slurmctld.pid"; then
+  if ! running slurmctld "$STATE/slurmctld.pid"; then
     slurmctld
   fi
-  if ! running "$STATE/slurmd.pid"; then
+  if ! running slurmd "$STATE/slurmd.pid"; then
     slurmd -N localhost
   fi
   for _ in $(seq 1 60); do  # the node registers within a few seconds
@@ -141,9 +146,9 @@ start() {
 }
 
 stop_pid() {  # stop_pid NAME PIDFILE
-  if running "$2"; then
+  if running "$1" "$2"; then
     kill "$(cat "$2")"
-    for _ in $(seq 1 50); do running "$2" || break; sleep 0.1; done
+    for _ in $(seq 1 50); do running "$1" "$2" || break; sleep 0.1; done
     echo "local_slurm: stopped $1"
   fi
 }
@@ -152,14 +157,14 @@ stop() {
   stop_pid slurmd "$STATE/slurmd.pid"
   stop_pid slurmctld "$STATE/slurmctld.pid"
   stop_pid slurmdbd "$STATE/slurmdbd.pid"
-  stop_pid mariadb /run/mysqld/mysqld.pid
+  stop_pid mariadbd /run/mysqld/mysqld.pid
   stop_pid munged /run/munge/munged.pid
 }
 
 status() {
-  for pair in "munged:/run/munge/munged.pid" "mariadb:/run/mysqld/mysqld.pid" "slurmdbd:$STATE/slurmdbd.pid" \
+  for pair in "munged:/run/munge/munged.pid" "mariadbd:/run/mysqld/mysqld.pid" "slurmdbd:$STATE/slurmdbd.pid" \
       "slurmctld:$STATE/slurmctld.pid" "slurmd:$STATE/slurmd.pid"; do
-    if running "${pair#*:}"; then echo "${pair%%:*}: running"; else echo "${pair%%:*}: stopped"; fi
+    if running "${pair%%:*}" "${pair#*:}"; then echo "${pair%%:*}: running"; else echo "${pair%%:*}: stopped"; fi
   done
   sinfo 2>/dev/null || true
 }
