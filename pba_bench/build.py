@@ -136,10 +136,12 @@ PROBES = {"puddle_jump": lambda potential, env: puddle_jump.potential_tables(pot
           "mountain_car": lambda potential, env: mountain_car.probe_potential(potential)}
 
 
-def check(cfg: DictConfig) -> None:
+def check(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     """Everything a run could fail on before its first update, raised before any work: the config
-    (``config.validate``) and its potential, evaluated where the env's trainers first call it."""
+    (``config.validate``) and its potential, evaluated where the env's trainers first call it.
+    Returns the (env, scheme, algo) objects it checked, for the trainer."""
     config.validate(cfg)
-    env, scheme, _ = to_objects(cfg)
+    env, scheme, algo = to_objects(cfg)
     if scheme.potential is not None:
         PROBES[env.name](scheme.potential, env)
+    return env, scheme, algo

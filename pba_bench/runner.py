@@ -82,8 +82,7 @@ def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: di
 
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
     """Check ``cfg`` (``build.check``), run its task, and write the run directory; returns the summary written."""
-    build.check(cfg)
-    env, scheme, algo = build.to_objects(cfg)
+    env, scheme, algo = build.check(cfg)
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
     if cfg.task == "train":
@@ -109,10 +108,8 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     another. Each directory also gets the
     ``.hydra/`` record a solo run would have (``config.yaml``, ``overrides.yaml``).
     """
-    for cfg, _, _ in members:
-        build.check(cfg)
+    objects = [build.check(cfg) for cfg, _, _ in members]
     sweep.check_batch([cfg for cfg, _, _ in members])
-    objects = [build.to_objects(cfg) for cfg, _, _ in members]
     dirs = []
     for cfg, run_dir, overrides in members:
         run_dir = _prepare(cfg, run_dir)

@@ -59,18 +59,24 @@ SUMMARY_KEYS = ("status", "episodes", "env_steps", "mean_return_first_100", "suc
                 "converged", "episodes_to_converge")  # what a training run's summary always holds
 
 
-def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
-    """``DamagedRunError`` naming the first damaged part of a finished run of ``cfg``."""
+def check_summary(summary: dict, cfg: DictConfig) -> None:
+    """``DamagedRunError`` unless a training run's summary holds ``SUMMARY_KEYS`` and the
+    config's episode count (experiments' summaries have their own keys)."""
     if cfg.task != "train":
         return
     lacking = [k for k in SUMMARY_KEYS if k not in summary]
     if lacking:
         raise DamagedRunError(f"{files.SUMMARY} lacks {', '.join(lacking)}")
-    episodes = int(cfg.episodes)
-    if summary["episodes"] != episodes:
-        raise DamagedRunError(f"{files.SUMMARY} says {summary['episodes']} episodes, the config {episodes}")
-    if files.curve_pruned(run_dir):
+    if summary["episodes"] != int(cfg.episodes):
+        raise DamagedRunError(f"{files.SUMMARY} says {summary['episodes']} episodes, the config {cfg.episodes}")
+
+
+def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
+    """``DamagedRunError`` naming the first damaged part of a finished run of ``cfg``."""
+    check_summary(summary, cfg)
+    if cfg.task != "train" or files.curve_pruned(run_dir):
         return
+    episodes = int(cfg.episodes)
     curve = files.read_curve(run_dir)
     expected = ["episode", *columns_for(cfg.env.name)]
     if list(curve.columns) != expected:

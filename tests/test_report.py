@@ -130,7 +130,7 @@ def test_corrupt_curve_is_named_and_the_rest_reported(tmp_path):
     bad = make_run(tmp_path, scheme="none", seed=1)
     (bad / "curve.csv").write_text("garbage\n1,2\n")
     out = report([tmp_path], tmp_path)
-    assert out["runs"] == 2 and any("corrupt" in p and str(bad) in p for p in out["problems"])
+    assert out["runs"] == 2 and any(p.startswith(f"{bad}: curve.csv") for p in out["problems"]), out["problems"]
     curves = pd.read_csv(tmp_path / "curves.csv")
     assert (curves.seeds == 1).all()
 

@@ -11,7 +11,7 @@ from omegaconf import OmegaConf
 
 from pba_bench import build, files
 from pba_bench.errors import DamagedRunError, NoRunsError
-from pba_bench.sweep import NON_RESULT_KEYS, SUMMARY_KEYS, flatten
+from pba_bench.sweep import NON_RESULT_KEYS, check_summary, flatten
 
 # Keys that never define a group: the seed is what a group aggregates over.
 NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
@@ -79,9 +79,10 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
             config = OmegaConf.to_container(recorded, resolve=True)
             if config.get("task", "train") != "train":
                 continue
-            lacking = [k for k in SUMMARY_KEYS if k not in summary]
-            if lacking:
-                problems.append(f"{run_dir}: {files.SUMMARY} lacks {', '.join(lacking)}; skipped")
+            try:
+                check_summary(summary, recorded)
+            except DamagedRunError as exc:
+                problems.append(f"{run_dir}: {exc}; skipped")
                 continue
             if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
                 continue
