@@ -115,5 +115,9 @@ def test_a_job_that_reaches_its_time_limit_is_reported_as_such(tmp_path):
     proc = sweep(tmp_path, "hydra/launcher=slurm", "hydra.launcher.timeout_min=1", "scheme=none", "seed=0",
                  "episodes=100000000", "hydra.sweep.dir=t", check=False)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
-    failed = [line for line in proc.stderr.splitlines() if line.startswith("pba-bench: job ")]
-    assert len(failed) == 1 and failed[0].endswith("failed: it reached its time limit (hydra.launcher.timeout_min)")
+    # Two races end the same way: submitit's signal handler fails the job from inside (a failed
+    # job's line), or Slurm kills it first (state TIMEOUT: the sweep stops with one error line).
+    lines = proc.stderr.strip().splitlines()
+    named = [line for line in lines if "it reached its time limit (hydra.launcher.timeout_min)" in line]
+    assert named and all(line.startswith(("pba-bench: job 1/1 ", "pba-bench: error: ")) for line in lines), lines
+    assert lines[-1].startswith("pba-bench: error: ") and len(lines) <= 2, lines
