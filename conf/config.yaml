@@ -6,6 +6,7 @@ defaults:
   - scheme: back
   - algo: ac_tabular
   - _self_
+  - setting: paper_text  # paper_text | authors_code: the authors' notebook's gridworld settings, see conf/setting/
   - experiment: null   # experiment=soft_q_equivalence | exact: a whole experiment, see conf/experiment/
   - override hydra/sweeper: pba
   - override hydra/job_logging: stdout

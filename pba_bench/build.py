@@ -132,7 +132,8 @@ def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
 
 
 # How each env evaluates a potential before training, the way its trainers will.
-PROBES = {"puddle_jump": lambda potential, env: puddle_jump.potential_tables(potential, env.alias),
+PROBES = {"puddle_jump": lambda potential, env: puddle_jump.potential_tables(potential, env.alias,
+                                                                            tuple(env.aliased_cell)),
           "mountain_car": lambda potential, env: mountain_car.probe_potential(potential)}
 
 

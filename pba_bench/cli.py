@@ -139,6 +139,10 @@ def one_line_error(exc: BaseException) -> str:
         return f"{group}={choice} is not a known choice; allowed: {', '.join(allowed)}"
     lines = str(exc).strip().splitlines() or [type(exc).__name__]
     text = lines[0]
+    if text.endswith(":") and len(lines) > 1:  # "... raised while composing config:" then the reason
+        text = f"{text} {lines[1].strip()}"
+    if text.startswith("In 'setting/") and "ConfigKeyError" in text:
+        text += " (a setting sets the keys of env=puddle_jump algo=ac_tabular; see docs/configuration.md#settings)"
     # Hydra's fix for a new key ("To append to your config use +key=value") is worth the line.
     hint = next((f"; {line.strip()}" for line in lines[1:] if line.startswith("To append")), "")
     cause = exc.__cause__

@@ -30,6 +30,9 @@ class PuddleJumpConfig:
     default_episodes: int = 300
     converge_window: int = 10  # trailing window of the convergence test
     converge_fraction: float = 0.95  # ... whose mean env_return must stay >= fraction * J*
+    puddle: str = "block"  # block (stay in place) | restart (back to the start: the authors' code)
+    aliased_cell: list[int] = field(default_factory=lambda: [8, 9])  # the true cell observed as its mirror
+    goal_reward: float = 999.95  # the reward of the step reaching the goal (-0.05 + 1000; the authors': 1000)
 
 
 @dataclass
@@ -49,9 +52,15 @@ class SchemeConfig:
     # ahead/back; the configs default to the paper's (pba_bench.paper_potentials). Unused by none.
     potential: str | None = None
     potential_kwargs: dict[str, Any] = field(default_factory=dict)  # keyword arguments of it
-    # Potential of terminal states. 0 is the convention the invariance results need; only the
-    # soft-Q Prop. 2 experiment accepts another value, to show what breaks without it.
+    # Potential of terminal states. 0 is the convention the invariance results need; the soft-Q
+    # Prop. 2 experiment accepts another value, to show what breaks without it, and ac_tabular,
+    # for PBRS, to run the authors' code (phi(goal) = 20).
     terminal_potential: float = 0.0
+    # The default potential of each kind, which the scheme configs' `potential` points to: one
+    # override per kind lets one multirun cover all four schemes with potentials of one's own.
+    state_potential: str = "pba_bench.paper_potentials:${env.name}_pbrs"
+    action_potential: str = "pba_bench.paper_potentials:${env.name}_pba"
+    lookback_start: str = "zero"  # phi(s_-1, a_-1) at a first step: zero | start_up (ac_tabular on the gridworld)
 
 
 @dataclass
@@ -60,6 +69,7 @@ class AcTabularConfig:
     lr_actor: float = 0.2
     lr_critic: float = 0.001
     gamma: float = 1.0
+    actor_update: str = "softmax"  # softmax (the policy gradient of every action) | taken_action
 
 
 @dataclass
@@ -92,6 +102,11 @@ class Sb3Config:
 SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
 
 TASKS = ("train", "soft_q_equivalence", "exact")
+SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
+PUDDLE_MODES = ("block", "restart")
+ALIASED_CELLS = ([8, 9], [9, 8])
+ACTOR_UPDATES = ("softmax", "taken_action")
+LOOKBACK_STARTS = ("zero", "start_up")
 # One seed range for every trainer: numpy's legacy seeding, which Stable-Baselines3 uses, takes 32
 # bits (default_rng, torch.manual_seed and gymnasium take more, none takes a negative seed).
 SEED_MAX = 2**32 - 1
@@ -110,6 +125,7 @@ class Config:
     resume: bool = True  # a sweep skips runs that are already complete
     batch_size: int = 40  # a sweep packs up to this many compatible runs into one job
     batch_spec: str | None = None  # set by the sweeper on a packed job: the file listing its runs
+    setting: str = "paper_text"  # set by conf/setting/*: paper_text | authors_code (recorded, for reports)
 
 
 ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig, "mountain_car": MountainCarConfig}
@@ -190,9 +206,18 @@ def validate(cfg: DictConfig) -> None:
     potentials.from_config(cfg.scheme, env)  # imports and checks scheme.potential
     _require(_finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")
-    _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence",
-             "scheme.terminal_potential", cfg.scheme.terminal_potential,
-             "0 (a non-zero terminal potential is only for experiment=soft_q_equivalence)")
+    _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence"
+             or (algo == "ac_tabular" and cfg.task == "train"), "scheme.terminal_potential",
+             cfg.scheme.terminal_potential, "0 (a non-zero terminal potential is only for algo=ac_tabular "
+             "and experiment=soft_q_equivalence)")
+    _require(cfg.scheme.lookback_start in LOOKBACK_STARTS, "scheme.lookback_start", cfg.scheme.lookback_start,
+             f"one of {list(LOOKBACK_STARTS)}")
+    _require(cfg.scheme.lookback_start == "zero" or algo == "ac_tabular", "scheme.lookback_start",
+             cfg.scheme.lookback_start, "zero unless algo=ac_tabular (start_up is the gridworld's phi(start, up))")
+    _require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
+    if algo == "ac_tabular":
+        _require(cfg.algo.actor_update in ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
+                 f"one of {list(ACTOR_UPDATES)}")
     if env == "puddle_jump":
         e = cfg.env
         _require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
@@ -202,6 +227,11 @@ def validate(cfg: DictConfig) -> None:
                  "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
         _require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction,
                  "a fraction in (0, 1]")
+        _require(e.puddle in PUDDLE_MODES, "env.puddle", e.puddle, f"one of {list(PUDDLE_MODES)}")
+        cell = list(e.aliased_cell)
+        _require(cell in ALIASED_CELLS, "env.aliased_cell", cell, f"one of {list(ALIASED_CELLS)} "
+                 "(the true cell observed as the other)")
+        _require(_finite(e.goal_reward), "env.goal_reward", e.goal_reward, "a finite number")
 
 
 def _validate_sb3(cfg: DictConfig) -> None:

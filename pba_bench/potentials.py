@@ -148,10 +148,17 @@ def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict
 
 @dataclass(frozen=True)
 class Scheme:
-    """What a trainer needs of a shaping scheme: its name and its resolved potential (None: none)."""
+    """What a trainer needs of a shaping scheme: its name and its resolved potential (None: none).
+
+    ``lookback_start``: phi(s_-1, a_-1) at an episode's first step, "zero" or "start_up" (the
+    gridworld's phi(start, up), the authors' code); ``terminal_potential``: phi of terminal states
+    for PBRS (0 by convention). Both are read by the tabular actor-critic only.
+    """
 
     name: str
     potential: Potential | None = None
+    lookback_start: str = "zero"
+    terminal_potential: float = 0.0
 
 
 def from_config(scheme_cfg, env_name: str) -> Scheme:
@@ -166,7 +173,8 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
                           "pkg.module:function")
     kwargs = scheme_cfg.get("potential_kwargs")
     kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
-    return Scheme(name, for_scheme(name, env_name, path, kwargs))
+    return Scheme(name, for_scheme(name, env_name, path, kwargs), str(scheme_cfg.get("lookback_start", "zero")),
+                  float(scheme_cfg.get("terminal_potential", 0.0)))
 
 
 def as_scheme(scheme: Scheme | str, env_name: str) -> Scheme:

@@ -31,8 +31,8 @@ def trainer(algo: str):
 
 
 def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
-    """J* of the fully observed env (the benchmark a converged policy must approach)."""
-    model = pj.exact_model(env.p_jump, alias=False)
+    """J* of the fully observed env (the benchmark a converged policy must approach), time limit ignored."""
+    model = pj.exact_model(env.p_jump, False, pj.Layout.of(env))
     return exact.optimal_return(model.P, model.R, model.start, model.terminal)
 
 
@@ -150,10 +150,16 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
 
 
 def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
-    """J*, the best memoryless policy at the aliased observation, its episode length, PBRS check."""
-    model = pj.exact_model(env.p_jump, env.alias)
+    """J*, the best memoryless policy at the aliased observation, its episode length, PBRS check.
+
+    The model follows the env's options (alias, aliased cell, puddle, goal reward); the PBRS check
+    uses the paper's potential (it holds for any state potential with phi(goal) = 0).
+    """
+    layout = pj.Layout.of(env)
+    model = pj.exact_model(env.p_jump, env.alias, layout)
     best = exact.best_memoryless_policy(model)
-    aliased_obs = pj.state_index(*pj.ALIAS_TARGET)
+    twin = layout.observed_twin
+    aliased_obs = pj.state_index(*twin)
     phi_s, _ = pj.paper_potential_tables()
     shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
     visits = best.evaluation.visits
@@ -166,8 +172,10 @@ def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
         "policy_at_aliased_observation": dict(zip(pj.ACTION_NAMES, best.pi[aliased_obs].tolist())),
         "deterministic": bool(np.isin(best.pi, (0.0, 1.0)).all()),
         "expected_episode_length": best.evaluation.expected_length,
-        "expected_visits": {f"{pj.ALIAS_TARGET}": float(visits[pj.state_index(*pj.ALIAS_TARGET)]),
-                            f"{pj.ALIASED_CELL}": float(visits[pj.state_index(*pj.ALIASED_CELL)])},
+        # the observed twin first: one_line names the aliased observation by it (committed
+        # summaries have no key of their own for it)
+        "expected_visits": {f"{twin}": float(visits[pj.state_index(*twin)]),
+                            f"{layout.aliased_cell}": float(visits[pj.state_index(*layout.aliased_cell)])},
         "j_pbrs_shaped": shaped.J,
         "j_pbrs_shaped_plus_phi_s0": shaped.J + float(phi_s[model.start]),
     }
@@ -186,7 +194,7 @@ def one_line(summary: dict) -> str:
                 f"  J* (fully observed) = {summary['j_star_mdp']:.6f}\n"
                 f"  best memoryless J   = {summary['j_best_memoryless']:.6f} "
                 f"(certified optimal: {summary['certified_optimal']}, deterministic: {summary['deterministic']})\n"
-                f"  its action probabilities at the aliased observation {pj.ALIAS_TARGET}: {probs}\n"
+                f"  its action probabilities at the aliased observation {next(iter(summary['expected_visits']))}: {probs}\n"
                 f"  expected visits {summary['expected_visits']}\n"
                 f"  expected episode length = {summary['expected_episode_length']:.6f}")
     conv = summary["episodes_to_converge"]

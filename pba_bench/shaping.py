@@ -14,7 +14,9 @@ add-back that keeps the policy gradient unbiased, eq. 3 / Algorithm AC-PBA), del
 Potentials themselves come from ``pba_bench.potentials`` (resolved from ``scheme.potential``).
 
 Terminal convention: every potential of a terminal state is 0 and V(terminal) = 0. Without it the
-shaping terms of an episodic task do not telescope to a constant and Prop. 1 fails.
+shaping terms of an episodic task do not telescope to a constant and Prop. 1 fails. A trainer may
+pass another state potential for terminal states (``phi_terminal``: the authors' gridworld code
+has phi(goal) = 20); V(terminal) stays 0.
 """
 
 from __future__ import annotations
@@ -31,13 +33,14 @@ def scheme_id(name: str) -> int:
 
 
 @numba.njit(cache=True)
-def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev_sa, v_s, v_next):
+def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev_sa, v_s, v_next,
+              phi_terminal=0.0):
     """One step of AC-PBA's advice rule: returns (r + F, delta, actor target).
 
     ``phi_s``/``phi_next`` are state potentials phi(s), phi(s'); ``phi_sa``/``phi_next_sa``/
     ``phi_prev_sa`` are action potentials phi(s,a), phi(s',a'), phi(s_-1,a_-1) (0 at an episode's
     first step). Only the terms the scheme uses are read. If ``terminated``, phi(s'), phi(s',a')
-    and V(s') are taken as 0, whatever was passed.
+    and V(s') are taken as 0, whatever was passed; phi(s') as ``phi_terminal`` if that is not 0.
 
     ``scheme`` is one code; every other argument may be a scalar (the compiled tabular loops), or
     a numpy array or torch tensor over agents (the batched trainer); ``terminated`` is then a
@@ -47,6 +50,8 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
     phi_next = phi_next * alive
     phi_next_sa = phi_next_sa * alive
     v_next = v_next * alive
+    if phi_terminal != 0.0:  # a branch, not a term: the default path stays bit for bit what it was
+        phi_next = phi_next + phi_terminal * (1.0 - alive)
     if scheme == PBRS:
         f = gamma * phi_next - phi_s
     elif scheme == AHEAD:

@@ -41,7 +41,7 @@ def main() -> None:
     parser.add_argument("--wall-s", type=int, required=True)
     parser.add_argument("--command", required=True)
     parser.add_argument("--keep-curves", nargs="*", default=None,
-                        help="sweep folders whose curve.csv are kept (default: all)")
+                        help="sweep folders (relative to OUT) whose curve.csv are kept (default: all)")
     args = parser.parse_args()
     out = args.out
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
@@ -56,7 +56,7 @@ def main() -> None:
     curves = []
     for curve in sorted(out.rglob("curve.csv")):
         rel = curve.relative_to(out)
-        keep = args.keep_curves is None or rel.parts[0] in args.keep_curves
+        keep = args.keep_curves is None or any(rel.as_posix().startswith(k.rstrip("/") + "/") for k in args.keep_curves)
         if keep:
             data = curve.read_bytes()
             curves.append(f"  {rel}: {hashlib.sha256(data).hexdigest()}")

@@ -48,6 +48,18 @@ REJECTED = [
     (["algo=soft_q", "scheme=pbrs", "algo.lr=1.5"], "algo.lr=1.5 is not allowed: a learning rate in (0, 1]"),
     (["algo=sb3_a2c", "scheme=back", "algo.policy=NoSuchPolicy"],
      "algo.policy=NoSuchPolicy is not allowed: one of CnnPolicy, MlpPolicy, MultiInputPolicy"),
+    (["env.puddle=lava"], "env.puddle=lava is not allowed: one of ['block', 'restart']"),
+    (["env.aliased_cell=[1,2]"], "env.aliased_cell=[1, 2] is not allowed: one of [[8, 9], [9, 8]]"),
+    (["env.goal_reward=nan"], "env.goal_reward=nan is not allowed: a finite number"),
+    (["algo.actor_update=greedy"], "algo.actor_update=greedy is not allowed: one of ['softmax', 'taken_action']"),
+    (["scheme.lookback_start=one"], "scheme.lookback_start=one is not allowed: one of ['zero', 'start_up']"),
+    (["env=mountain_car", "algo=ac_nn", "scheme.lookback_start=start_up"],
+     "scheme.lookback_start=start_up is not allowed: zero unless algo=ac_tabular"),
+    (["algo=soft_q", "scheme=pbrs", "scheme.terminal_potential=20"],
+     "scheme.terminal_potential=20.0 is not allowed: 0 (a non-zero terminal potential is only for algo=ac_tabular"),
+    (["scheme=pbrs", "scheme.state_potential=no.such:fn"], "scheme.potential=no.such:fn cannot be imported"),
+    (["setting=authors_code", "scheme=back", "+scheme.potential_kwargs.u9=1"],
+     "scheme.potential=pba_bench.paper_potentials:puddle_jump_authors_pba has signature"),
 ]
 
 
@@ -62,7 +74,8 @@ def test_every_rejected_value_names_its_key_and_what_is_allowed(overrides, messa
 
 def test_the_defaults_of_every_env_and_algo_pass():
     for overrides in ([], ["env=mountain_car", "algo=ac_nn"], ["algo=soft_q", "scheme=pbrs"],
-                      ["algo=sb3_ppo", "scheme=none"], ["env=mountain_car", "algo=sb3_a2c"]):
+                      ["algo=sb3_ppo", "scheme=none"], ["env=mountain_car", "algo=sb3_a2c"],
+                      ["setting=authors_code"], ["setting=authors_code", "scheme=ahead"]):
         build.check(compose(overrides))
 
 
@@ -77,6 +90,9 @@ def test_the_defaults_of_every_env_and_algo_pass():
     (["-m", "hydra.sweeper.max_batch_size=0", "seed=0,1"],
      "hydra.sweeper.max_batch_size=0 is not allowed: an integer >= 1, or null"),
     (["batch_spec=/no/such/spec.yaml"], "batch_spec=/no/such/spec.yaml is not allowed: it is set by the sweeper"),
+    (["setting=authors"], "setting=authors is not a known choice; allowed: authors_code, paper_text"),
+    (["-m", "setting=authors_code", "algo=soft_q", "scheme=pbrs"],
+     "Key 'lr_actor' not in 'SoftQConfig' (a setting sets the keys of env=puddle_jump algo=ac_tabular"),
 ])
 def test_through_the_cli_bad_values_are_one_line_and_nothing_trains(tmp_path, args, message):
     proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", *args, "episodes=3"], cwd=tmp_path,

@@ -4,5 +4,5 @@ defaults:
   - _self_
 
 name: back
-potential: pba_bench.paper_potentials:${env.name}_pba     # (obs, action, info) -> float
+potential: ${scheme.action_potential}   # (obs, action, info) -> float; default: the paper's
 potential_kwargs: {}   # keyword arguments of the potential, e.g. +scheme.potential_kwargs.u1=0.2

@@ -4,5 +4,5 @@ defaults:
   - _self_
 
 name: pbrs
-potential: pba_bench.paper_potentials:${env.name}_pbrs   # (obs, info) -> float; see docs/potentials.md
+potential: ${scheme.state_potential}   # (obs, info) -> float; default: the paper's, see docs/potentials.md
 potential_kwargs: {}   # keyword arguments of the potential, e.g. +scheme.potential_kwargs.u1=0.2

@@ -18,6 +18,7 @@ import numpy as np
 from pba_bench import potentials
 from pba_bench.config import SB3_CLASSES, Sb3Config
 from pba_bench.envs import mountain_car as mc
+from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import CURVE_COLUMNS, MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
 
@@ -63,8 +64,8 @@ class EpisodeRecorder(gym.Wrapper):
 def make_env(env_cfg, scheme: potentials.Scheme, gamma: float) -> EpisodeRecorder:
     """The Gymnasium env of ``env_cfg``, shaped by ``scheme`` (none | pbrs | back), recorded."""
     if env_cfg.name == "puddle_jump":
-        env = gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, alias=env_cfg.alias,
-                       max_episode_steps=env_cfg.max_episode_steps)
+        env = gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, max_episode_steps=env_cfg.max_episode_steps,
+                       **pj.Layout.of(env_cfg).env_kwargs())
     else:
         env = gym.make(mc.GYM_ID, max_episode_steps=env_cfg.max_episode_steps)
     if scheme.name == "pbrs":

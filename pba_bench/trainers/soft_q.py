@@ -29,7 +29,7 @@ CHUNKS = 100
 
 @numba.njit(cache=True)
 def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reached, obs_of, p_jump,
-                  max_steps, phi_s, terminal_potential, scheme, gamma, alpha, lr,
+                  target, random_jump, goal_reward, max_steps, phi_s, terminal_potential, scheme, gamma, alpha, lr,
                   trace_o, trace_a, trace_dq, trace_start):
     probs = np.empty(Q.shape[1])
     spare = np.empty(Q.shape[1])
@@ -43,7 +43,7 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
             o = obs_of[s]
             boltzmann_row(Q, o, alpha, probs)
             a = sample_action(probs, rng.random())
-            s2, r, terminated = pj.transition(s, a, rng, p_jump)
+            s2, r, terminated = pj.transition(s, a, rng, p_jump, target, random_jump, goal_reward)
             t += 1
             # V(terminal) := 0 always; phi(terminal) is ``terminal_potential`` (0 by convention;
             # the Prop. 2 experiment sets it non-zero to show why the convention is needed).
@@ -76,8 +76,9 @@ def _state_potential(scheme: potentials.Scheme) -> potentials.Potential:
 
 def observation_potential(env: PuddleJumpConfig, scheme: potentials.Scheme) -> np.ndarray:
     """phi_PBRS per observation, for Q0 + phi (aliased states must share their potential)."""
-    phi_s, _ = pj.potential_tables(_state_potential(scheme), env.alias)
-    obs_of = pj.observation_map(env.alias)
+    layout = pj.Layout.of(env)
+    phi_s, _ = pj.potential_tables(_state_potential(scheme), layout.alias, layout.aliased_cell)
+    obs_of = layout.obs_of_state()
     phi_obs = np.zeros(pj.N_STATES)
     phi_obs[obs_of] = phi_s
     if not np.array_equal(phi_obs[obs_of], phi_s):
@@ -96,7 +97,10 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQCon
     """
     scheme = potentials.as_scheme(scheme, env.name)
     rng = np.random.default_rng(seed)
-    phi_s, _ = pj.potential_tables(scheme.potential if scheme.name == "pbrs" else None, env.alias)
+    layout = pj.Layout.of(env)
+    target, random_jump = layout.tables()
+    phi_s, _ = pj.potential_tables(scheme.potential if scheme.name == "pbrs" else None, layout.alias,
+                                   layout.aliased_cell)
     Q = np.zeros((pj.N_STATES, pj.N_ACTIONS))
     if algo.q_init == "potential":
         Q += observation_potential(env, scheme)[:, None]
@@ -109,7 +113,8 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQCon
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
-                          curve["reached_goal"], pj.observation_map(env.alias), env.p_jump, env.max_episode_steps,
+                          curve["reached_goal"], layout.obs_of_state(), env.p_jump, target, random_jump,
+                          layout.goal_reward, env.max_episode_steps,
                           phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
                           trace_o, trace_a, trace_dq, k)
         if on_progress is not None:

@@ -1,0 +1,223 @@
+"""The authors' notebook as a second anchor: the printout check, the one-at-a-time ablation between
+``setting=paper_text`` and ``setting=authors_code``, and the gridworld figures under both.
+
+    python scripts/authors_code.py                 # everything into outputs/authors_code/ (~20 min)
+    python scripts/authors_code.py --tables-only   # rebuild the tables and figures from the runs
+
+Every run is an ordinary ``pba-bench -m`` sweep (resumable: rerunning trains only what is
+missing). Then ``ablation.md``/``.csv``, ``printout.md`` and ``figures.png`` are written, and the
+MANIFEST (curves kept for the printout runs and the two baseline cells; the others pruned).
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+import matplotlib
+
+matplotlib.use("Agg")
+import matplotlib.pyplot as plt  # noqa: E402
+import numpy as np  # noqa: E402
+import pandas as pd  # noqa: E402
+
+from pba_bench.report import collect, figures, stats, tables  # noqa: E402
+
+ROOT = Path(__file__).resolve().parents[1]
+SCHEMES = "scheme=none,pbrs,ahead,back"
+SEEDS = "seed=0-49"
+P_JUMPS = "env.p_jump=0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0"
+PAPER_POTENTIALS = ["scheme.state_potential=pba_bench.paper_potentials:puddle_jump_pbrs",
+                    "scheme.action_potential=pba_bench.paper_potentials:puddle_jump_pba",
+                    "scheme.terminal_potential=0.0"]
+AUTHORS_POTENTIALS = ["scheme.state_potential=pba_bench.paper_potentials:puddle_jump_authors_pbrs",
+                      "scheme.action_potential=pba_bench.paper_potentials:puddle_jump_authors_pba",
+                      "scheme.terminal_potential=20.0"]
+# Each difference between the paper's text and the notebook: (paper_text value, authors_code value).
+SWITCHES = {
+    "puddle": (["env.puddle=block"], ["env.puddle=restart"]),
+    "alias_direction": (["env.aliased_cell=[8,9]"], ["env.aliased_cell=[9,8]"]),
+    "goal_reward": (["env.goal_reward=999.95"], ["env.goal_reward=1000.0"]),
+    "time_limit": (["env.max_episode_steps=500"], ["env.max_episode_steps=1001"]),
+    "potentials": (PAPER_POTENTIALS, AUTHORS_POTENTIALS),
+    "lookback_start": (["scheme.lookback_start=zero"], ["scheme.lookback_start=start_up"]),
+    "learning_rates": (["algo.lr_actor=0.2", "algo.lr_critic=0.001"], ["algo.lr_actor=0.001", "algo.lr_critic=0.2"]),
+    "actor_update": (["algo.actor_update=softmax"], ["algo.actor_update=taken_action"]),
+}
+SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"  # short names: a cell's overrides are its folder's
+
+
+def sweep(out: Path, overrides: list[str], subdir: str | None = SUBDIR) -> None:
+    """One resumable multirun on both cores (``subdir=None``: Hydra's folder names, from the overrides)."""
+    cmd = ["pba-bench", "-m", "hydra/launcher=parallel", *overrides, *([subdir] if subdir else []),
+           f"hydra.sweep.dir={out}"]
+    print("$", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+
+
+def cell_name(setting: str, switched: list[str]) -> str:
+    sign = "+" if setting == "paper_text" else "-"
+    return setting + "".join(f"{sign}{s}" for s in switched)
+
+
+def cell_overrides(setting: str, switched: list[str]) -> list[str]:
+    side = 1 if setting == "paper_text" else 0  # paper_text switches to the authors' value, and back
+    return [f"setting={setting}", *[o for s in switched for o in SWITCHES[s][side]]]
+
+
+def run_cell(out: Path, setting: str, switched: list[str]) -> None:
+    sweep(out / "ablation" / cell_name(setting, switched), [*cell_overrides(setting, switched), SCHEMES, SEEDS])
+
+
+def cell_runs(out: Path) -> pd.DataFrame:
+    frames = []
+    for d in sorted((out / "ablation").iterdir()):
+        runs = collect.collect([d]).runs
+        setting = d.name.split("+")[0].split("-")[0]
+        switched = d.name[len(setting):].lstrip("+-").replace("+", " & ").replace("-", " & ") or "—"
+        frames.append(runs.assign(cell=d.name, start=setting, switched=switched))
+    return pd.concat(frames, ignore_index=True)
+
+
+def effects(runs: pd.DataFrame) -> pd.DataFrame:
+    """Per start, switch and scheme: converged % and first-100 return minus the start's own cell."""
+    rows = []
+    for (start, scheme), g in runs.groupby(["start", "scheme.name"]):
+        base = g[g.cell == start]
+        for cell, c in g[g.cell != start].groupby("cell"):
+            conv = stats.compare_means(c.converged.astype(float), base.converged.astype(float))
+            ret = stats.compare_means(c.mean_return_first_100, base.mean_return_first_100)
+            rows.append({"start": start, "switched": c.switched.iloc[0], "scheme": scheme,
+                         "d_converged_pct": 100 * conv["diff"], "d_converged_ci_low": 100 * conv["ci_low"],
+                         "d_converged_ci_high": 100 * conv["ci_high"], "d_first100": ret["diff"],
+                         "d_first100_ci_low": ret["ci_low"], "d_first100_ci_high": ret["ci_high"]})
+    return pd.DataFrame(rows)
+
+
+def top_two(effect: pd.DataFrame) -> list[str]:
+    """The two single switches from paper_text with the largest mean gain in converged % over the
+    four schemes (ties: first-100 return)."""
+    single = effect[(effect.start == "paper_text") & ~effect.switched.str.contains("&")]
+    score = single.groupby("switched")[["d_converged_pct", "d_first100"]].mean()
+    return list(score.sort_values(["d_converged_pct", "d_first100"], ascending=False).index[:2])
+
+
+def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
+    conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
+    lines = ["# Ablation: the paper's text vs the authors' code, one difference at a time", "",
+             "Aliased gridworld, p_j = 0.2, 50 seeds x 300 episodes per scheme and cell. From `paper_text`",
+             "each difference is switched to the authors' value; from `authors_code` each is switched back.",
+             "Converged: the trailing-10 mean return stays >= 0.95 J* (J* of each cell's own env) to the end.",
+             "", "| start | switched | scheme | converged (95 % Wilson CI) | Δ converged vs start (95 % CI) |"
+             " episodes to converge: median | first-100 return (95 % CI) | Δ first-100 vs start (95 % CI) |",
+             "|---|---|---|---|---|---|---|---|"]
+    eff = effect.set_index(["start", "switched", "scheme"])
+    for _, r in conv.iterrows():
+        key = (r.start, r.switched, r["scheme.name"])
+        if key in eff.index:
+            e = eff.loc[key]
+            d_conv = f"{e.d_converged_pct:+.0f} ({e.d_converged_ci_low:+.0f}, {e.d_converged_ci_high:+.0f})"
+            d_ret = f"{e.d_first100:+.1f} ({e.d_first100_ci_low:+.1f}, {e.d_first100_ci_high:+.1f})"
+        else:
+            d_conv = d_ret = "—"
+        med = "> 300" if not np.isfinite(r.episodes_to_converge_median) else f"{r.episodes_to_converge_median:g}"
+        lines.append(f"| {r.start} | {r.switched} | {r['scheme.name']} | {r.converged_pct:.0f} % "
+                     f"({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f} %) | {d_conv} | {med} | "
+                     f"{r.mean_return_first_100:.1f} ({r.mean_return_first_100_ci_low:.1f}, "
+                     f"{r.mean_return_first_100_ci_high:.1f}) | {d_ret} |")
+    summary = effect.groupby(["start", "switched"])[["d_converged_pct", "d_first100"]].mean().reset_index()
+    lines += ["", "## Mean effect over the four schemes", "",
+              "| start | switched | mean Δ converged (points) | mean Δ first-100 return |", "|---|---|---|---|"]
+    for _, r in summary.sort_values(["start", "d_converged_pct"], ascending=[False, False]).iterrows():
+        lines.append(f"| {r.start} | {r.switched} | {r.d_converged_pct:+.1f} | {r.d_first100:+.1f} |")
+    return "\n".join(lines) + "\n"
+
+
+def printout_markdown(out: Path) -> str:
+    col = collect.collect([out / "printout"])
+    runs = col.runs.sort_values("seed")
+    means = np.array([col.curves[r]["env_return"].to_numpy(float).mean() for r in runs.run])
+    tens = means[: len(means) // 10 * 10].reshape(-1, 10).mean(axis=1)  # seeds 0-9, 10-19, ...
+    return "\n".join([
+        "# The authors' printout, rerun",
+        "",
+        "`setting=authors_code scheme=back episodes=200`, p_j = 0.2, seeds 0-99: the notebook's experiment",
+        "cell (10 unseeded runs x 200 episodes, look-back) printed a mean reward over all episodes and runs",
+        "of 973.894125.",
+        "",
+        f"- mean over all {len(means)} runs x 200 episodes: **{means.mean():.2f}**",
+        f"- the {len(tens)} means of 10 runs each (seeds 0-9, 10-19, ...): min {tens.min():.2f}, "
+        f"median {np.median(tens):.2f}, max {tens.max():.2f}, standard deviation {tens.std(ddof=1):.2f}",
+        f"- 10-run means: {', '.join(f'{t:.2f}' for t in tens)}",
+        "",
+    ])
+
+
+def figure(out: Path, paper_pjump: Path) -> None:
+    """Curves at p_j = 0.2 and first-100 return vs p_j, paper_text beside authors_code."""
+    fig, axes = plt.subplots(2, 2, figsize=(13, 9))
+    for row, (label, cell, pjump) in enumerate([("paper_text", "paper_text", paper_pjump),
+                                                ("authors_code", "authors_code", out / "pjump_authors_code")]):
+        bands = pd.read_csv(out / "ablation" / cell / "curves.csv")
+        ax = axes[row, 0]
+        for group, b in bands.groupby("group", sort=False):
+            line, = ax.plot(b.episode, b.mean_env_return, label=group, lw=1.2)
+            ax.fill_between(b.episode, b.ci_low, b.ci_high, color=line.get_color(), alpha=0.2, lw=0)
+        ax.set(title=f"setting={label}: p_j = 0.2, 50 seeds", xlabel="episode", ylabel="mean env return (95 % band)")
+        points = pd.read_csv(pjump / "p_jump.csv")
+        ax = axes[row, 1]
+        for group, g in points.groupby("group", sort=False):
+            yerr = np.vstack([g.mean_return_first_100 - g.ci_low, g.ci_high - g.mean_return_first_100])
+            ax.errorbar(g.p_jump, g.mean_return_first_100, yerr=np.nan_to_num(yerr), marker="o", capsize=3, label=group)
+        ax.set(title=f"setting={label}: first-100 return vs p_j, 50 seeds", xlabel="p_j",
+               ylabel="mean return, first 100 episodes (95 % CI)")
+        for ax in axes[row]:
+            ax.grid(alpha=0.3)
+            ax.legend(fontsize=7)
+    fig.tight_layout()
+    fig.savefig(out / "figures.png", dpi=100)
+    plt.close(fig)
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "outputs/authors_code")
+    parser.add_argument("--paper-pjump", type=Path, default=ROOT / "outputs/paper/gridworld_pjump",
+                        help="today's p_j sweep (setting=paper_text), for the figure")
+    parser.add_argument("--tables-only", action="store_true")
+    args = parser.parse_args()
+    out = args.out.resolve()
+    tic = time.time()
+    if not args.tables_only:
+        sweep(out / "printout", ["setting=authors_code", "scheme=back", "episodes=200", "seed=0-99"])
+        for setting in ("paper_text", "authors_code"):
+            run_cell(out, setting, [])
+            for switch in SWITCHES:
+                run_cell(out, setting, [switch])
+    runs = cell_runs(out)
+    effect = effects(runs)
+    first, second = top_two(effect)
+    if not args.tables_only:  # the 2x2 of the top two switches, in both directions
+        for setting in ("paper_text", "authors_code"):
+            run_cell(out, setting, [first, second])
+        sweep(out / "pjump_authors_code", ["setting=authors_code", P_JUMPS, SCHEMES, SEEDS], subdir=None)
+        runs = cell_runs(out)
+        effect = effects(runs)
+    (out / "ablation.md").write_text(ablation_markdown(runs, effect))
+    conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
+    conv.merge(effect.rename(columns={"scheme": "scheme.name"}), how="left").to_csv(out / "ablation.csv", index=False)
+    (out / "printout.md").write_text(printout_markdown(out))
+    figure(out, args.paper_pjump)
+    print(f"top two switches from paper_text: {first}, {second}")
+    if not args.tables_only:
+        keep = ["printout", "ablation/paper_text", "ablation/authors_code"]
+        subprocess.run([sys.executable, "scripts/write_manifest.py", str(out), "--wall-s", str(int(time.time() - tic)),
+                        "--command", "python scripts/authors_code.py", "--keep-curves", *keep], check=True, cwd=ROOT)
+    print(f"done in {time.time() - tic:.0f}s: {out}")
+
+
+if __name__ == "__main__":
+    main()
