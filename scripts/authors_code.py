@@ -24,11 +24,13 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from pba_bench.report import collect, figures, stats, tables  # noqa: E402
+from pba_bench.report import stats, tables  # noqa: E402
+from pba_bench.report.collect import collect  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
 SCHEMES = "scheme=none,pbrs,ahead,back"
-SEEDS = "seed=0-49"
+SEEDS = "seed=0-49"  # --seeds for a quick look
+PRINTOUT_SEEDS = "seed=0-99"
 P_JUMPS = "env.p_jump=0.1,0.2,0.3,0.4,0.5,0.6,0.7,0.8,0.9,1.0"
 PAPER_POTENTIALS = ["scheme.state_potential=pba_bench.paper_potentials:puddle_jump_pbrs",
                     "scheme.action_potential=pba_bench.paper_potentials:puddle_jump_pba",
@@ -68,14 +70,14 @@ def cell_overrides(setting: str, switched: list[str]) -> list[str]:
     return [f"setting={setting}", *[o for s in switched for o in SWITCHES[s][side]]]
 
 
-def run_cell(out: Path, setting: str, switched: list[str]) -> None:
-    sweep(out / "ablation" / cell_name(setting, switched), [*cell_overrides(setting, switched), SCHEMES, SEEDS])
+def run_cell(out: Path, setting: str, switched: list[str], seeds: str) -> None:
+    sweep(out / "ablation" / cell_name(setting, switched), [*cell_overrides(setting, switched), SCHEMES, seeds])
 
 
 def cell_runs(out: Path) -> pd.DataFrame:
     frames = []
     for d in sorted((out / "ablation").iterdir()):
-        runs = collect.collect([d]).runs
+        runs = collect([d]).runs
         setting = d.name.split("+")[0].split("-")[0]
         switched = d.name[len(setting):].lstrip("+-").replace("+", " & ").replace("-", " & ") or "—"
         frames.append(runs.assign(cell=d.name, start=setting, switched=switched))
@@ -107,8 +109,12 @@ def top_two(effect: pd.DataFrame) -> list[str]:
 
 def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
     conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
+    order = {name: i for i, name in enumerate(["—", *SWITCHES])}  # baseline first, then SWITCHES' order
+    conv = conv.assign(_s=conv.start != "paper_text", _w=conv.switched.map(lambda w: order.get(w, len(order))))
+    conv = conv.sort_values(["_s", "_w", "switched", "scheme.name"]).drop(columns=["_s", "_w"])
+    seeds, episodes = int(conv.runs.max()), int(conv.episodes.max())
     lines = ["# Ablation: the paper's text vs the authors' code, one difference at a time", "",
-             "Aliased gridworld, p_j = 0.2, 50 seeds x 300 episodes per scheme and cell. From `paper_text`",
+             f"Aliased gridworld, p_j = 0.2, {seeds} seeds x {episodes} episodes per scheme and cell. From `paper_text`",
              "each difference is switched to the authors' value; from `authors_code` each is switched back.",
              "Converged: the trailing-10 mean return stays >= 0.95 J* (J* of each cell's own env) to the end.",
              "", "| start | switched | scheme | converged (95 % Wilson CI) | Δ converged vs start (95 % CI) |"
@@ -137,14 +143,15 @@ def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
 
 
 def printout_markdown(out: Path) -> str:
-    col = collect.collect([out / "printout"])
+    col = collect([out / "printout"])
     runs = col.runs.sort_values("seed")
     means = np.array([col.curves[r]["env_return"].to_numpy(float).mean() for r in runs.run])
     tens = means[: len(means) // 10 * 10].reshape(-1, 10).mean(axis=1)  # seeds 0-9, 10-19, ...
+    seeds = f"{runs.seed.min()}-{runs.seed.max()}"
     return "\n".join([
         "# The authors' printout, rerun",
         "",
-        "`setting=authors_code scheme=back episodes=200`, p_j = 0.2, seeds 0-99: the notebook's experiment",
+        f"`setting=authors_code scheme=back episodes=200`, p_j = 0.2, seeds {seeds}: the notebook's experiment",
         "cell (10 unseeded runs x 200 episodes, look-back) printed a mean reward over all episodes and runs",
         "of 973.894125.",
         "",
@@ -188,22 +195,25 @@ def main() -> None:
     parser.add_argument("--paper-pjump", type=Path, default=ROOT / "outputs/paper/gridworld_pjump",
                         help="today's p_j sweep (setting=paper_text), for the figure")
     parser.add_argument("--tables-only", action="store_true")
+    parser.add_argument("--seeds", default=SEEDS.split("=")[1], help="seeds per scheme and cell (default 0-49)")
+    parser.add_argument("--printout-seeds", default=PRINTOUT_SEEDS.split("=")[1])
     args = parser.parse_args()
+    seeds = f"seed={args.seeds}"
     out = args.out.resolve()
     tic = time.time()
     if not args.tables_only:
-        sweep(out / "printout", ["setting=authors_code", "scheme=back", "episodes=200", "seed=0-99"])
+        sweep(out / "printout", ["setting=authors_code", "scheme=back", "episodes=200", f"seed={args.printout_seeds}"])
         for setting in ("paper_text", "authors_code"):
-            run_cell(out, setting, [])
+            run_cell(out, setting, [], seeds)
             for switch in SWITCHES:
-                run_cell(out, setting, [switch])
+                run_cell(out, setting, [switch], seeds)
     runs = cell_runs(out)
     effect = effects(runs)
     first, second = top_two(effect)
     if not args.tables_only:  # the 2x2 of the top two switches, in both directions
         for setting in ("paper_text", "authors_code"):
-            run_cell(out, setting, [first, second])
-        sweep(out / "pjump_authors_code", ["setting=authors_code", P_JUMPS, SCHEMES, SEEDS], subdir=None)
+            run_cell(out, setting, [first, second], seeds)
+        sweep(out / "pjump_authors_code", ["setting=authors_code", P_JUMPS, SCHEMES, seeds], subdir=None)
         runs = cell_runs(out)
         effect = effects(runs)
     (out / "ablation.md").write_text(ablation_markdown(runs, effect))
