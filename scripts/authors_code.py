@@ -3,6 +3,7 @@
 
     python scripts/authors_code.py                 # everything into outputs/authors_code/ (~20 min)
     python scripts/authors_code.py --tables-only   # rebuild the tables and figures from the runs
+    python scripts/authors_code.py --check-resume  # each committed sweep resumes as complete (on a copy)
 
 Every run is an ordinary ``pba-bench -m`` sweep (resumable: rerunning trains only what is
 missing). Then ``ablation.md``/``.csv``, ``printout.md`` and ``figures.png`` are written, and the
@@ -12,8 +13,10 @@ MANIFEST (curves kept for the printout runs and the two baseline cells; the othe
 from __future__ import annotations
 
 import argparse
+import shutil
 import subprocess
 import sys
+import tempfile
 import time
 from pathlib import Path
 
@@ -52,8 +55,22 @@ SWITCHES = {
 SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"  # short names: a cell's overrides are its folder's
 
 
+CHECK_RESUME = False  # --check-resume: resume each sweep on a copy and require "launching 0"
+
+
 def sweep(out: Path, overrides: list[str], subdir: str | None = SUBDIR) -> None:
     """One resumable multirun on both cores (``subdir=None``: Hydra's folder names, from the overrides)."""
+    if CHECK_RESUME:
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = Path(tmp) / out.name
+            shutil.copytree(out, copy)
+            cmd = ["pba-bench", "-m", *overrides, *([subdir] if subdir else []), f"hydra.sweep.dir={copy}"]
+            text = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True).stdout
+        line = next((t for t in text.splitlines() if "already complete" in t), "no resume line")
+        print(f"== {out.relative_to(ROOT) if out.is_relative_to(ROOT) else out}: {line}", flush=True)
+        if not line.endswith("launching 0"):
+            raise SystemExit(f"{out} does not resume as complete")
+        return
     cmd = ["pba-bench", "-m", "hydra/launcher=parallel", *overrides, *([subdir] if subdir else []),
            f"hydra.sweep.dir={out}"]
     print("$", " ".join(cmd), flush=True)
@@ -197,7 +214,10 @@ def main() -> None:
     parser.add_argument("--tables-only", action="store_true")
     parser.add_argument("--seeds", default=SEEDS.split("=")[1], help="seeds per scheme and cell (default 0-49)")
     parser.add_argument("--printout-seeds", default=PRINTOUT_SEEDS.split("=")[1])
+    parser.add_argument("--check-resume", action="store_true")
     args = parser.parse_args()
+    global CHECK_RESUME
+    CHECK_RESUME = args.check_resume
     seeds = f"seed={args.seeds}"
     out = args.out.resolve()
     tic = time.time()
@@ -216,6 +236,8 @@ def main() -> None:
         sweep(out / "pjump_authors_code", ["setting=authors_code", P_JUMPS, SCHEMES, seeds], subdir=None)
         runs = cell_runs(out)
         effect = effects(runs)
+    if args.check_resume:
+        return
     (out / "ablation.md").write_text(ablation_markdown(runs, effect))
     conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
     conv.merge(effect.rename(columns={"scheme": "scheme.name"}), how="left").to_csv(out / "ablation.csv", index=False)

@@ -27,4 +27,5 @@ resume outputs/sb3_mountain_car env=mountain_car algo=sb3_a2c scheme=none,pbrs,b
 resume outputs/lr_sensitivity/gridworld $SCHEMES seed=0-19 algo.lr_actor=0.2,0.05,0.01,0.002 env.alias=true,false
 resume outputs/lr_sensitivity/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-19 \
   algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120
+python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
 exit $status

@@ -1,0 +1,4 @@
+- setting=authors_code
+- algo.actor_update=softmax
+- scheme=pbrs
+- seed=47

@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.aliased_cell=[8,9]
+- scheme=back
+- seed=44

@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.goal_reward=999.95
+- scheme=none
+- seed=12

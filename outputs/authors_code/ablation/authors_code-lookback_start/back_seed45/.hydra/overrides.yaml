@@ -1,0 +1,4 @@
+- setting=authors_code
+- scheme.lookback_start=zero
+- scheme=back
+- seed=45

@@ -1,0 +1,4 @@
+- setting=authors_code
+- scheme.lookback_start=zero
+- scheme=none
+- seed=49

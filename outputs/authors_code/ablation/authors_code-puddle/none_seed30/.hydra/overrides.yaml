@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.puddle=block
+- scheme=none
+- seed=30

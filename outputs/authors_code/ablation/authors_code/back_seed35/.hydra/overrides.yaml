@@ -1,0 +1,3 @@
+- setting=authors_code
+- scheme=back
+- seed=35

@@ -1,0 +1,3 @@
+- setting=authors_code
+- scheme=pbrs
+- seed=16

@@ -1,0 +1,4 @@
+- setting=paper_text
+- algo.actor_update=taken_action
+- scheme=back
+- seed=32

@@ -1,0 +1,4 @@
+- setting=paper_text
+- env.aliased_cell=[9,8]
+- scheme=back
+- seed=3

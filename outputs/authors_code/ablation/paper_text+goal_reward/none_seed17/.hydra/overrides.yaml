@@ -1,0 +1,4 @@
+- setting=paper_text
+- env.goal_reward=1000.0
+- scheme=none
+- seed=17

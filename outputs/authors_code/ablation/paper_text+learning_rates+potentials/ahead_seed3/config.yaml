@@ -1,0 +1,40 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 0119903f59d4b592ff800d0e40316aeb5474ba8bdccc58d396d603aea198b0ad
+env:
+  name: puddle_jump
+  p_jump: 0.2
+  alias: true
+  max_episode_steps: 500
+  default_episodes: 300
+  converge_window: 10
+  converge_fraction: 0.95
+  puddle: block
+  aliased_cell:
+  - 8
+  - 9
+  goal_reward: 999.95
+scheme:
+  name: ahead
+  potential: pba_bench.paper_potentials:puddle_jump_authors_pba
+  potential_kwargs: {}
+  terminal_potential: 20.0
+  state_potential: pba_bench.paper_potentials:puddle_jump_authors_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_authors_pba
+  lookback_start: zero
+algo:
+  name: ac_tabular
+  lr_actor: 0.001
+  lr_critic: 0.2
+  gamma: 1.0
+  actor_update: softmax
+seed: 3
+episodes: 300
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: null
+setting: paper_text

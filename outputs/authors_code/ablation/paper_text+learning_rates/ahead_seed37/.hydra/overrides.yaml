@@ -1,0 +1,5 @@
+- setting=paper_text
+- algo.lr_actor=0.001
+- algo.lr_critic=0.2
+- scheme=ahead
+- seed=37

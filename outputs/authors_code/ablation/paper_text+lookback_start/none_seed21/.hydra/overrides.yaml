@@ -1,0 +1,4 @@
+- setting=paper_text
+- scheme.lookback_start=start_up
+- scheme=none
+- seed=21

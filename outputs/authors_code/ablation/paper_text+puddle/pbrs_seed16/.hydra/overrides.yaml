@@ -1,0 +1,4 @@
+- setting=paper_text
+- env.puddle=restart
+- scheme=pbrs
+- seed=16

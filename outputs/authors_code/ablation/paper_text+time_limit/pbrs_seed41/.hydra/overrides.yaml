@@ -1,0 +1,4 @@
+- setting=paper_text
+- env.max_episode_steps=1001
+- scheme=pbrs
+- seed=41

@@ -1,0 +1,3 @@
+- setting=paper_text
+- scheme=back
+- seed=34

@@ -1,0 +1,3 @@
+- setting=paper_text
+- scheme=pbrs
+- seed=20

@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.p_jump=0.1
+- scheme=ahead
+- seed=25

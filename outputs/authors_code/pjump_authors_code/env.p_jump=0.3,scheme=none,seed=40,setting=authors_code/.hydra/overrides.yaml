@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.p_jump=0.3
+- scheme=none
+- seed=40

@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.p_jump=0.5
+- scheme=pbrs
+- seed=27

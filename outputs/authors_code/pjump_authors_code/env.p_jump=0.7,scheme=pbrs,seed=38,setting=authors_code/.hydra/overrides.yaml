@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.p_jump=0.7
+- scheme=pbrs
+- seed=38

@@ -1,0 +1,4 @@
+- setting=authors_code
+- env.p_jump=1.0
+- scheme=pbrs
+- seed=39

@@ -1,0 +1,4 @@
+- setting=authors_code
+- scheme=back
+- episodes=200
+- seed=22
