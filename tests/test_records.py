@@ -88,6 +88,10 @@ COMMITTED = [
     ("paper/soft_q_equivalence", None),
     ("paper/soft_q_equivalence_terminal1", None),
     ("paper/exact_p0.2", None),
+    ("authors_code/ablation/authors_code/back_seed7", None),  # setting=authors_code: every option at once
+    ("authors_code/ablation/paper_text+learning_rates/ahead_seed3", None),  # curve pruned
+    ("authors_code/pjump_authors_code/env.p_jump=0.5,scheme=pbrs,seed=2,setting=authors_code", None),
+    ("authors_code/printout/back_seed42", None),
 ]
 
 
