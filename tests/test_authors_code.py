@@ -236,3 +236,16 @@ def test_setting_paper_text_is_the_default():
     cfg = compose([])
     assert cfg.setting == "paper_text" and cfg.env.puddle == "block" and cfg.env.aliased_cell == [8, 9]
     assert cfg.scheme.lookback_start == "zero" and cfg.algo.actor_update == "softmax"
+
+
+def test_soft_q_follows_the_env_options():
+    from pba_bench.config import SoftQConfig
+    from pba_bench.trainers import soft_q
+
+    def curve(**options):  # a near-uniform soft-Q walker: it walks into the puddle often
+        env = PuddleJumpConfig(p_jump=1.0, max_episode_steps=300, **options)
+        return soft_q.train(env, "none", SoftQConfig(), 5, 5).curve
+
+    paper, restart = curve(), curve(puddle="restart")
+    assert not np.array_equal(restart["env_return"], paper["env_return"])
+    assert np.array_equal(curve(puddle="restart")["env_return"], restart["env_return"])

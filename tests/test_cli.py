@@ -98,7 +98,7 @@ def test_multirun_of_four(tmp_path):
     (["algo=soft_q", "scheme=ahead"], "scheme=ahead"),
     (["algo=soft_q", "scheme=pbrs", "algo.gamma=1.0"], "algo.gamma=1.0"),
     (["algo=soft_q", "scheme=pbrs", "algo.q_init=warm"], "algo.q_init=warm"),
-    (["scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
+    (["algo=soft_q", "scheme=pbrs", "scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
     (["experiment=exact", "env.p_jump=0"], "env.p_jump=0"),
     (["env=mountain_car"], "algo=ac_tabular"),
     (["algo=ac_nn"], "algo=ac_nn"),

@@ -150,9 +150,11 @@ class Layout:
         return ALIAS_PAIRS[self.aliased_cell]
 
     def tables(self) -> tuple[np.ndarray, np.ndarray]:
+        """(target, random_jump) of this layout's puddle mode (see ``geometry``)."""
         return geometry(self.puddle)
 
     def obs_of_state(self) -> np.ndarray:
+        """The observation index of every state (see ``observation_map``)."""
         return observation_map(self.alias, self.aliased_cell)
 
     def env_kwargs(self) -> dict:
