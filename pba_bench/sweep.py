@@ -20,7 +20,8 @@ from pba_bench.trainers.result import columns_for
 NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec")
 # Keys in which the members of one batched ac_nn job may differ: each agent has its own (and so
 # its own potential, with any scheme.potential_kwargs.*).
-BATCHABLE_KEYS = ("seed", "scheme.name", "scheme.potential", "algo.lr_actor", "algo.lr_critic")
+BATCHABLE_KEYS = ("seed", "scheme.name", "scheme.potential", "scheme.state_potential", "scheme.action_potential",
+                  "algo.lr_actor", "algo.lr_critic")
 BATCHABLE_PREFIXES = ("scheme.potential_kwargs.",)
 # Algorithms whose packed members train in lockstep; the others run one after another.
 LOCKSTEP_ALGOS = ("ac_nn",)

@@ -158,10 +158,14 @@ def test_a_batch_whose_members_disagree_on_a_shared_key_is_refused(tmp_path, oth
     assert not any(d.exists() for _, d, _ in members)  # refused before any work
 
 
-def test_a_batch_may_mix_seeds_schemes_and_learning_rates(tmp_path):
-    members = _members(tmp_path, ["seed=0", "scheme=none"], ["seed=1", "scheme=back", "algo.lr_actor=1e-3"])
+def test_a_batch_may_mix_seeds_schemes_and_learning_rates(tmp_path, monkeypatch):
+    (tmp_path / "speed_potential.py").write_text("def speed(obs, info):\n    return 10.0 * abs(float(obs[1]))\n")
+    monkeypatch.syspath_prepend(str(tmp_path))
+    members = _members(tmp_path, ["seed=0", "scheme=none"], ["seed=1", "scheme=back", "algo.lr_actor=1e-3"],
+                       ["seed=2", "scheme=pbrs", "scheme.state_potential=pba_bench.paper_potentials:mountain_car_pbrs"],
+                       ["seed=3", "scheme=pbrs", "scheme.state_potential=speed_potential:speed"])
     summaries = runner.run_batch(members)
-    assert [s["status"] for s in summaries] == ["ok", "ok"]
+    assert [s["status"] for s in summaries] == ["ok", "ok", "ok", "ok"]
 
 
 def test_the_batched_trainer_itself_refuses_members_of_different_networks():
