@@ -26,6 +26,7 @@ import numba
 import numpy as np
 
 from pba_bench import potentials
+from pba_bench.config import PUDDLE_MODES
 
 SIZE = 10
 N_STATES = SIZE * SIZE
@@ -41,7 +42,6 @@ ALIAS_PAIRS = {(8, 9): (9, 8), (9, 8): (8, 9)}  # aliased_cell -> the cell whose
 STEP_REWARD = -0.05
 GOAL_REWARD = 1000.0
 GOAL_STEP_REWARD = STEP_REWARD + GOAL_REWARD  # 999.95: "-0.05 for each action, +1000 for reaching G"
-PUDDLE_MODES = ("block", "restart")
 
 
 def state_index(x: int, y: int) -> int:

@@ -31,7 +31,7 @@ import numba
 import numpy as np
 
 from pba_bench import potentials, shaping
-from pba_bench.config import AcTabularConfig, PuddleJumpConfig
+from pba_bench.config import ACTOR_UPDATES, AcTabularConfig, PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
@@ -39,8 +39,7 @@ from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
 
 
-SOFTMAX, TAKEN_ACTION = 0, 1
-ACTOR_UPDATES = ("softmax", "taken_action")  # algo.actor_update, by code
+SOFTMAX, TAKEN_ACTION = range(len(ACTOR_UPDATES))  # algo.actor_update, by code
 
 
 @numba.njit(cache=True)
