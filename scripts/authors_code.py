@@ -52,6 +52,11 @@ SWITCHES = {
     "learning_rates": (["algo.lr_actor=0.2", "algo.lr_critic=0.001"], ["algo.lr_actor=0.001", "algo.lr_critic=0.2"]),
     "actor_update": (["algo.actor_update=softmax"], ["algo.actor_update=taken_action"]),
 }
+# The two halves of the learning-rate switch, each alone: which of the two rates matters.
+RATE_PARTS = {
+    "lr_actor_only": (["algo.lr_actor=0.2"], ["algo.lr_actor=0.001"]),
+    "lr_critic_only": (["algo.lr_critic=0.001"], ["algo.lr_critic=0.2"]),
+}
 SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"  # short names: a cell's overrides are its folder's
 
 
@@ -84,7 +89,7 @@ def cell_name(setting: str, switched: list[str]) -> str:
 
 def cell_overrides(setting: str, switched: list[str]) -> list[str]:
     side = 1 if setting == "paper_text" else 0  # paper_text switches to the authors' value, and back
-    return [f"setting={setting}", *[o for s in switched for o in SWITCHES[s][side]]]
+    return [f"setting={setting}", *[o for s in switched for o in (SWITCHES | RATE_PARTS)[s][side]]]
 
 
 def run_cell(out: Path, setting: str, switched: list[str], seeds: str) -> None:
@@ -119,20 +124,21 @@ def effects(runs: pd.DataFrame) -> pd.DataFrame:
 def top_two(effect: pd.DataFrame) -> list[str]:
     """The two single switches from paper_text with the largest mean gain in converged % over the
     four schemes (ties: first-100 return)."""
-    single = effect[(effect.start == "paper_text") & ~effect.switched.str.contains("&")]
+    single = effect[(effect.start == "paper_text") & effect.switched.isin(list(SWITCHES))]
     score = single.groupby("switched")[["d_converged_pct", "d_first100"]].mean()
     return list(score.sort_values(["d_converged_pct", "d_first100"], ascending=False).index[:2])
 
 
 def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
     conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
-    order = {name: i for i, name in enumerate(["—", *SWITCHES])}  # baseline first, then SWITCHES' order
+    order = {name: i for i, name in enumerate(["—", *SWITCHES, *RATE_PARTS])}  # baseline first, then in order
     conv = conv.assign(_s=conv.start != "paper_text", _w=conv.switched.map(lambda w: order.get(w, len(order))))
     conv = conv.sort_values(["_s", "_w", "switched", "scheme.name"]).drop(columns=["_s", "_w"])
     seeds, episodes = int(conv.runs.max()), int(conv.episodes.max())
     lines = ["# Ablation: the paper's text vs the authors' code, one difference at a time", "",
              f"Aliased gridworld, p_j = 0.2, {seeds} seeds x {episodes} episodes per scheme and cell. From `paper_text`",
-             "each difference is switched to the authors' value; from `authors_code` each is switched back.",
+             "each difference is switched to the authors' value; from `authors_code` each is switched back;",
+             "`lr_actor_only` and `lr_critic_only` switch one half of `learning_rates` alone.",
              "Converged: the trailing-10 mean return stays >= 0.95 J* (J* of each cell's own env) to the end.",
              "", "| start | switched | scheme | converged (95 % Wilson CI) | Δ converged vs start (95 % CI) |"
              " episodes to converge: median | first-100 return (95 % CI) | Δ first-100 vs start (95 % CI) |",
@@ -225,7 +231,7 @@ def main() -> None:
         sweep(out / "printout", ["setting=authors_code", "scheme=back", "episodes=200", f"seed={args.printout_seeds}"])
         for setting in ("paper_text", "authors_code"):
             run_cell(out, setting, [], seeds)
-            for switch in SWITCHES:
+            for switch in [*SWITCHES, *RATE_PARTS]:
                 run_cell(out, setting, [switch], seeds)
     runs = cell_runs(out)
     effect = effects(runs)

@@ -1,7 +1,8 @@
 """Write OUT/MANIFEST for a results folder and pack it for committing.
 
 Records the command, git commit, package versions, machine and wall time, and the SHA-256 of
-every kept curve.csv (of its uncompressed bytes). Kept curves are gzipped (fixed mtime, so the
+every kept curve.csv (of its uncompressed bytes; curves an earlier run of a resumed script
+already packed are listed again). Kept curves are gzipped (fixed mtime, so the
 bytes are reproducible: ``pba-bench-report`` and ``pba-bench-rerun`` read either form); curves of
 the other sweeps are removed, each leaving a ``curve.pruned`` marker (the run stays complete for a
 resumed sweep, and ``pba-bench-rerun`` compares its summary), and so are the sweeps' packing specs
@@ -54,12 +55,18 @@ def main() -> None:
         except md.PackageNotFoundError:
             versions.append(f"  {name}: not installed")
     curves = []
+    # Curves kept by an earlier run of this script (a resumed reproduction) are listed again.
+    packed = {gz.with_name("curve.csv"): gz for gz in out.rglob("curve.csv.gz")}
+    for curve, gz in sorted(packed.items()):
+        if not curve.exists():
+            digest = hashlib.sha256(gzip.decompress(gz.read_bytes())).hexdigest()
+            curves.append((curve.relative_to(out), f"  {curve.relative_to(out)}: {digest}"))
     for curve in sorted(out.rglob("curve.csv")):
         rel = curve.relative_to(out)
         keep = args.keep_curves is None or any(rel.as_posix().startswith(k.rstrip("/") + "/") for k in args.keep_curves)
         if keep:
             data = curve.read_bytes()
-            curves.append(f"  {rel}: {hashlib.sha256(data).hexdigest()}")
+            curves.append((rel, f"  {rel}: {hashlib.sha256(data).hexdigest()}"))
             with open(curve.with_name("curve.csv.gz"), "wb") as f:
                 f.write(gzip.compress(data, mtime=0))
         else:  # so that a resumed sweep and the report know the curve is gone on purpose
@@ -75,7 +82,7 @@ def main() -> None:
         f"{os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.0f} GiB, {platform.platform()}",
         f"python: {platform.python_version()}",
         "packages:", *versions,
-        "curves (sha256 of each uncompressed curve.csv, stored as curve.csv.gz):", *curves,
+        "curves (sha256 of each uncompressed curve.csv, stored as curve.csv.gz):", *(line for _, line in sorted(curves)),
     ]
     (out / "MANIFEST").write_text("\n".join(lines) + "\n")
     print(f"{out / 'MANIFEST'}: {len(curves)} curves recorded")
