@@ -46,8 +46,9 @@ def main() -> None:
     args = parser.parse_args()
     out = args.out
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
-    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no"], capture_output=True,
-                           text=True).stdout.strip()
+    # Changes to the code, not to the results folder this script is writing (its reports are new).
+    dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
+                            f":(exclude){out.resolve()}"], capture_output=True, text=True).stdout.strip()
     versions = []
     for name in PACKAGES:
         try:
