@@ -1,0 +1,4 @@
+- setting=authors_code
+- algo.lr_actor=0.2
+- scheme=none
+- seed=18

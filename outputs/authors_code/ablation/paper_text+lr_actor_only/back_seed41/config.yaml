@@ -1,0 +1,40 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 03fbe9ce373640883642905137d248e0c7e82b6709173963a813fda8c1923045
+env:
+  name: puddle_jump
+  p_jump: 0.2
+  alias: true
+  max_episode_steps: 500
+  default_episodes: 300
+  converge_window: 10
+  converge_fraction: 0.95
+  puddle: block
+  aliased_cell:
+  - 8
+  - 9
+  goal_reward: 999.95
+scheme:
+  name: back
+  potential: pba_bench.paper_potentials:puddle_jump_pba
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
+  lookback_start: zero
+algo:
+  name: ac_tabular
+  lr_actor: 0.001
+  lr_critic: 0.001
+  gamma: 1.0
+  actor_update: softmax
+seed: 41
+episodes: 300
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: null
+setting: paper_text

@@ -1,0 +1,4 @@
+- setting=paper_text
+- algo.lr_critic=0.2
+- scheme=back
+- seed=29
