@@ -240,10 +240,10 @@ def main() -> None:
         for setting in ("paper_text", "authors_code"):
             run_cell(out, setting, [first, second], seeds)
         sweep(out / "pjump_authors_code", ["setting=authors_code", P_JUMPS, SCHEMES, seeds], subdir=None)
+        if args.check_resume:  # every sweep resumed as complete: nothing new to tabulate
+            return
         runs = cell_runs(out)
         effect = effects(runs)
-    if args.check_resume:
-        return
     (out / "ablation.md").write_text(ablation_markdown(runs, effect))
     conv = tables.convergence_table(runs, ["start", "switched", "scheme.name"])
     conv.merge(effect.rename(columns={"scheme": "scheme.name"}), how="left").to_csv(out / "ablation.csv", index=False)
