@@ -17,11 +17,13 @@ import inspect
 from pathlib import Path
 from typing import Any
 
+import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import __version__, config, files, potentials
-from pba_bench.envs import mountain_car, puddle_jump
-from pba_bench.errors import DamagedRunError
+from pba_bench.config import require
+from pba_bench.envs import registry
+from pba_bench.errors import ConfigError, DamagedRunError
 
 # Bump an algo's entry when the same config and seed would give different numbers (a new kernel,
 # a changed update order); never for new keys whose defaults keep the old numbers. A sweep then
@@ -112,7 +114,8 @@ def upgrade_recorded(cfg: DictConfig) -> DictConfig:
     """
     cfg = _upgrade_potentials(cfg)
     data = OmegaConf.to_container(cfg)
-    groups = {"env": config.ENV_SCHEMAS.get(data["env"]["name"]),
+    env_spec = registry.ENVS.get(data["env"]["name"])
+    groups = {"env": env_spec.schema if env_spec else None,
               "algo": config.ALGO_SCHEMAS.get(data["algo"]["name"]), "scheme": config.SchemeConfig}
     top = {k: v for k, v in _defaults(config.Config).items() if k not in groups}
     data = {**top, **data}
@@ -122,27 +125,71 @@ def upgrade_recorded(cfg: DictConfig) -> DictConfig:
     return OmegaConf.create(data)
 
 
+def register_configs() -> None:
+    """Store every schema in Hydra's ConfigStore: the core ones and each registered env's."""
+    config.register_configs()
+    registry.register_schemas()
+
+
 def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a validated config."""
-    env = config.ENV_SCHEMAS[cfg.env.name](**OmegaConf.to_container(cfg.env, resolve=True))
+    env = registry.spec(cfg.env.name).schema(**OmegaConf.to_container(cfg.env, resolve=True))
     algo = config.ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
     if hasattr(algo, "hidden"):
         algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
     return env, potentials.from_config(cfg.scheme, cfg.env.name), algo
 
 
-# How each env evaluates a potential before training, the way its trainers will.
-PROBES = {"puddle_jump": lambda potential, env: puddle_jump.potential_tables(potential, env.alias,
-                                                                            tuple(env.aliased_cell)),
-          "mountain_car": lambda potential, env: mountain_car.probe_potential(potential)}
+def _space_line(space) -> str:
+    return f"{type(space).__name__}{tuple(space.shape) if type(space).__name__ == 'Box' else ''}"
+
+
+def check_spaces(algo_name: str, env) -> None:
+    """``ConfigError`` in one line unless ``algo_name`` can train on the env's spaces (``config.ALGO_SPACES``)."""
+    obs_space, act_space = registry.spaces(env)
+    obs_kinds, act_kinds = config.ALGO_SPACES[algo_name]
+    if type(obs_space).__name__ not in obs_kinds or type(act_space).__name__ not in act_kinds:
+        raise ConfigError(
+            f"algo={algo_name} is not allowed: {registry.describe(env)} has observations {_space_line(obs_space)} and "
+            f"actions {_space_line(act_space)}; algo={algo_name} trains on {' or '.join(obs_kinds)} observations "
+            f"and {' or '.join(act_kinds)} actions")
 
 
 def check(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     """Everything a run could fail on before its first update, raised before any work: the config
-    (``config.validate``) and its potential, evaluated where the env's trainers first call it.
+    (``config.validate``), the env's keys (its spec's ``validate``), the algo against the env's
+    spaces and options, and the potential, evaluated where the env's trainers first call it.
     Returns the (env, scheme, algo) objects it checked, for the trainer."""
+    env_spec = registry.spec(cfg.env.name)
+    env_spec.validate(cfg)
+    env = env_spec.schema(**OmegaConf.to_container(cfg.env, resolve=True))
+    check_spaces(cfg.algo.name, env)
+    require(cfg.task != "exact" or env_spec.exact_analysis is not None, "env", env.name,
+            f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment=exact")
+    require(cfg.task != "soft_q_equivalence" or (env_spec.tabular_model and env_spec.tabular_model(env)), "env",
+            registry.describe(env), "an env with a compiled tabular model (the gridworld, FrozenLake, CliffWalking, "
+            "Taxi) for experiment=soft_q_equivalence")
     config.validate(cfg)
     env, scheme, algo = to_objects(cfg)
+    require(cfg.scheme.lookback_start == "zero" or env_spec.first_advice_action is not None, "scheme.lookback_start",
+            cfg.scheme.lookback_start, f"zero for {registry.describe(env)} (start_up is the gridworld's phi(start, up))")
     if scheme.potential is not None:
-        PROBES[env.name](scheme.potential, env)
+        probe(env_spec, scheme.potential, env)
     return env, scheme, algo
+
+
+def probe(env_spec, potential: potentials.Potential, env) -> None:
+    """Evaluate a potential as the env's trainers first will: its ``probe``, else at a reset
+    observation (with the first action of the space for an action potential)."""
+    if env_spec.probe is not None:
+        env_spec.probe(potential, env)
+        return
+    gym_env = env_spec.make(env)
+    try:
+        obs, info = gym_env.reset(seed=0)
+        space = gym_env.action_space
+        action = 0 if type(space).__name__ == "Discrete" else np.clip(np.zeros(space.shape), space.low, space.high
+                                                                       ).astype(space.dtype)
+        potential(obs, info, None if potential.kind == "state" else action)
+    finally:
+        gym_env.close()

@@ -22,7 +22,7 @@ from omegaconf.errors import OmegaConfBaseException
 from tqdm import tqdm
 
 from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
-from pba_bench import config as config_mod
+from pba_bench import build
 from pba_bench import runner
 from pba_bench.errors import ConfigError, PbaBenchError
 from pba_bench.sweeper import SWEEP_SIZE_ENV
@@ -167,10 +167,22 @@ def pin_threads_for_launcher(argv: list[str]) -> None:
             os.environ.setdefault(var, "1")
 
 
+def use_working_folder_modules() -> None:
+    """Let ``env.id=my_module:MyEnv-v0`` and ``scheme.potential=my_module:phi`` import from the folder
+    pba-bench runs in, as ``python -m`` would (a console script's path lacks it), in workers too."""
+    cwd = os.getcwd()
+    if cwd not in sys.path:
+        sys.path.insert(0, cwd)
+    paths = os.environ.get("PYTHONPATH", "").split(os.pathsep)
+    if cwd not in paths:
+        os.environ["PYTHONPATH"] = os.pathsep.join([cwd, *[p for p in paths if p]])
+
+
 def main(argv: list[str] | None = None) -> None:
     """``pba-bench [overrides...]``: the Hydra app, with clean one-line errors for bad input."""
     argv = list(sys.argv[1:] if argv is None else argv)
-    config_mod.register_configs()
+    use_working_folder_modules()
+    build.register_configs()
     # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
     # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
     Plugins.instance().register(PbaSweeper)

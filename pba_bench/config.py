@@ -22,30 +22,6 @@ from pba_bench.errors import ConfigError
 
 
 @dataclass
-class PuddleJumpConfig:
-    name: str = "puddle_jump"
-    p_jump: float = 0.2
-    alias: bool = True
-    max_episode_steps: int = 500
-    default_episodes: int = 300
-    converge_window: int = 10  # trailing window of the convergence test
-    converge_fraction: float = 0.95  # ... whose mean env_return must stay >= fraction * J*
-    puddle: str = "block"  # block (stay in place) | restart (back to the start: the authors' code)
-    aliased_cell: list[int] = field(default_factory=lambda: [8, 9])  # the true cell observed as its mirror
-    goal_reward: float = 999.95  # the reward of the step reaching the goal (-0.05 + 1000; the authors': 1000)
-
-
-@dataclass
-class MountainCarConfig:
-    name: str = "mountain_car"
-    action_cost: float = 0.1  # reward = 100 * reached_goal - action_cost * a**2 (gymnasium: 0.1)
-    max_episode_steps: int = 999  # gymnasium's time limit
-    default_episodes: int = 250
-    converge_window: int = 10  # converged: the goal reached in >= converge_min_successes ...
-    converge_min_successes: int = 8  # ... of the last converge_window episodes (and from then on)
-
-
-@dataclass
 class SchemeConfig:
     name: str = "none"
     # pkg.module:function, (obs, info) -> float for pbrs, (obs, action, info) -> float for
@@ -58,8 +34,10 @@ class SchemeConfig:
     terminal_potential: float = 0.0
     # The default potential of each kind, which the scheme configs' `potential` points to: one
     # override per kind lets one multirun cover all four schemes with potentials of one's own.
-    state_potential: str = "pba_bench.paper_potentials:${env.name}_pbrs"
-    action_potential: str = "pba_bench.paper_potentials:${env.name}_pba"
+    # Their defaults are the env's built-in potentials (env.state_potential / env.action_potential;
+    # null for env=gym, which then needs these keys set for a shaping scheme).
+    state_potential: str | None = "${env.state_potential}"
+    action_potential: str | None = "${env.action_potential}"
     lookback_start: str = "zero"  # phi(s_-1, a_-1) at a first step: zero | start_up (ac_tabular on the gridworld)
 
 
@@ -103,8 +81,6 @@ SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baseli
 
 TASKS = ("train", "soft_q_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
-PUDDLE_MODES = ("block", "restart")
-ALIASED_CELLS = ([8, 9], [9, 8])
 ACTOR_UPDATES = ("softmax", "taken_action")
 LOOKBACK_STARTS = ("zero", "start_up")
 # One seed range for every trainer: numpy's legacy seeding, which Stable-Baselines3 uses, takes 32
@@ -128,26 +104,26 @@ class Config:
     setting: str = "paper_text"  # set by conf/setting/*: paper_text | authors_code (recorded, for reports)
 
 
-ENV_SCHEMAS = {"puddle_jump": PuddleJumpConfig, "mountain_car": MountainCarConfig}
 ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig, "ac_nn": AcNNConfig,
                 "sb3_a2c": Sb3Config, "sb3_ppo": Sb3Config}
-# Which envs each algo can train, and which schemes it implements (PBA with soft-Q is not in the paper).
-# Stable-Baselines3 learners get shaping from reward wrappers, and look-ahead PBA cannot be one.
-ALGO_ENVS = {"ac_tabular": ("puddle_jump",), "soft_q": ("puddle_jump",), "ac_nn": ("mountain_car",),
-             "sb3_a2c": ("puddle_jump", "mountain_car"), "sb3_ppo": ("puddle_jump", "mountain_car")}
+# The spaces each algo can train on (observation kinds, action kinds), and the schemes it implements
+# (PBA with soft-Q is not in the paper). Stable-Baselines3 learners get shaping from reward
+# wrappers, and look-ahead PBA cannot be one.
+ALGO_SPACES = {"ac_tabular": (("Discrete",), ("Discrete",)), "soft_q": (("Discrete",), ("Discrete",)),
+               "ac_nn": (("Box", "Discrete"), ("Box", "Discrete")),
+               "sb3_a2c": (("Box", "Discrete"), ("Box", "Discrete")), "sb3_ppo": (("Box", "Discrete"), ("Box", "Discrete"))}
 ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back"), "soft_q": ("none", "pbrs"),
                 "ac_nn": ("none", "pbrs", "ahead", "back"), "sb3_a2c": ("none", "pbrs", "back"),
                 "sb3_ppo": ("none", "pbrs", "back")}
 
 
 def register_configs() -> None:
-    """Store the schemas in Hydra's ConfigStore under ``<group>/<name>_schema``."""
+    """Store the core schemas in Hydra's ConfigStore under ``<group>/<name>_schema`` (the env
+    schemas live with their envs: ``pba_bench.envs.registry.register_schemas``)."""
     from hydra.core.config_store import ConfigStore
 
     cs = ConfigStore.instance()
     cs.store(name="pba_config_schema", node=Config)
-    for name, node in ENV_SCHEMAS.items():
-        cs.store(group="env", name=f"{name}_schema", node=node)
     for name, node in ALGO_SCHEMAS.items():
         if not name.startswith("sb3_"):
             cs.store(group="algo", name=f"{name}_schema", node=node)
@@ -155,83 +131,62 @@ def register_configs() -> None:
     cs.store(group="scheme", name="scheme_schema", node=SchemeConfig)
 
 
-def _finite(value: Any) -> bool:
+def finite(value: Any) -> bool:
+    """A finite int or float."""
     return isinstance(value, (int, float)) and math.isfinite(value)
 
 
-def _require(ok: bool, key: str, value: Any, allowed: str) -> None:
+def require(ok: bool, key: str, value: Any, allowed: str) -> None:
+    """``ConfigError`` "key=value is not allowed: allowed" unless ``ok``."""
     if not ok:
         raise ConfigError(f"{key}={value} is not allowed: {allowed}")
 
 
 def validate(cfg: DictConfig) -> None:
-    """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config."""
+    """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config's
+    own keys; its env's keys and the algo's spaces are checked by ``pba_bench.build.check``."""
     algo, env, scheme = cfg.algo.name, cfg.env.name, cfg.scheme.name
-    _require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
-    _require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
+    require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
+    require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
              "seeding, which Stable-Baselines3 uses, takes 32 bits)")
-    _require(env in ALGO_ENVS.get(algo, ()), "algo", algo,
-             f"env={env} is trained by algo in {[a for a, e in ALGO_ENVS.items() if env in e]}")
-    _require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
-    _require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
-    _require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
-    _require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
+    require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
+    require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
+    require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
+    require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
     for key in ("lr_actor", "lr_critic", "lr"):
         if key in cfg.algo:
-            _require(_finite(cfg.algo[key]) and cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key],
+            require(finite(cfg.algo[key]) and cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key],
                      "a finite learning rate > 0")
     if algo == "soft_q":
-        _require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
-                 "< 1 for soft_q (with gamma = 1 the entropy bonus alpha*ln 5 per step outweighs the "
-                 "-0.05 step cost and soft values grow without bound)")
-        _require(_finite(cfg.algo.alpha) and cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha,
+        require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
+                 "< 1 for soft_q (with gamma = 1 the entropy bonus can make soft values grow without bound: on "
+                 "the gridworld alpha*ln 5 per step outweighs the -0.05 step cost)")
+        require(finite(cfg.algo.alpha) and cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha,
                  "a finite temperature > 0")
-        _require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
-        _require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
+        require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
+        require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
     if algo == "ac_nn":
-        _require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
+        require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
                  list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
-        _require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
+        require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
     if algo.startswith("sb3_"):
         _validate_sb3(cfg)
-    if env == "mountain_car":
-        e = cfg.env
-        _require(_finite(e.action_cost) and e.action_cost >= 0, "env.action_cost", e.action_cost,
-                 "a finite cost >= 0")
-        _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
-        _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
-        _require(1 <= e.converge_min_successes <= e.converge_window, "env.converge_min_successes",
-                 e.converge_min_successes, f"an integer in [1, env.converge_window={e.converge_window}]")
-    _require(cfg.task != "exact" or env == "puddle_jump", "env", env, "puddle_jump for experiment=exact")
     potentials.from_config(cfg.scheme, env)  # imports and checks scheme.potential
-    _require(_finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
+    require(finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")
-    _require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence"
+    require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence"
              or (algo == "ac_tabular" and cfg.task == "train"), "scheme.terminal_potential",
              cfg.scheme.terminal_potential, "0 (a non-zero terminal potential is only for algo=ac_tabular "
              "and experiment=soft_q_equivalence)")
-    _require(cfg.scheme.lookback_start in LOOKBACK_STARTS, "scheme.lookback_start", cfg.scheme.lookback_start,
+    require(cfg.scheme.lookback_start in LOOKBACK_STARTS, "scheme.lookback_start", cfg.scheme.lookback_start,
              f"one of {list(LOOKBACK_STARTS)}")
-    _require(cfg.scheme.lookback_start == "zero" or algo == "ac_tabular", "scheme.lookback_start",
+    require(cfg.scheme.lookback_start == "zero" or algo == "ac_tabular", "scheme.lookback_start",
              cfg.scheme.lookback_start, "zero unless algo=ac_tabular (start_up is the gridworld's phi(start, up))")
-    _require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
+    require(cfg.task != "soft_q_equivalence" or algo == "soft_q", "algo", algo, "soft_q for experiment=soft_q_equivalence")
+    require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
     if algo == "ac_tabular":
-        _require(cfg.algo.actor_update in ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
+        require(cfg.algo.actor_update in ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
                  f"one of {list(ACTOR_UPDATES)}")
-    if env == "puddle_jump":
-        e = cfg.env
-        _require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
-        _require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
-        _require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
-        _require(e.p_jump > 0 or cfg.task != "exact", "env.p_jump", e.p_jump,
-                 "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
-        _require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction,
-                 "a fraction in (0, 1]")
-        _require(e.puddle in PUDDLE_MODES, "env.puddle", e.puddle, f"one of {list(PUDDLE_MODES)}")
-        cell = list(e.aliased_cell)
-        _require(cell in ALIASED_CELLS, "env.aliased_cell", cell, f"one of {list(ALIASED_CELLS)} "
-                 "(the true cell observed as the other)")
-        _require(_finite(e.goal_reward), "env.goal_reward", e.goal_reward, "a finite number")
 
 
 def _validate_sb3(cfg: DictConfig) -> None:
@@ -239,20 +194,17 @@ def _validate_sb3(cfg: DictConfig) -> None:
     import inspect
 
     algo = cfg.algo.name
-    _require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
+    require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
              "it needs Stable-Baselines3: pip install -e \".[sb3]\"")
-    if cfg.env.name == "mountain_car":
-        _require(cfg.env.action_cost == 0.1, "env.action_cost", cfg.env.action_cost,
-                 f"0.1 for algo={algo} (it trains gymnasium's MountainCarContinuous-v0 as it is)")
     import stable_baselines3
 
     cls = getattr(stable_baselines3, SB3_CLASSES[algo])
-    _require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
+    require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
              f"one of {', '.join(sorted(cls.policy_aliases))}")
     hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
     reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
     if reserved:
-        _require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
+        require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
                  "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
     try:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
@@ -277,7 +229,7 @@ LAUNCHER_RULES = {
     "nodes": (_positive_int_or_null, "an integer >= 1, or null"),
     "tasks_per_node": (_positive_int_or_null, "an integer >= 1, or null"),
     "array_parallelism": (_positive_int_or_null, "an integer >= 1, or null"),
-    "mem_gb": (lambda v: v is None or (_finite(v) and v > 0), "a memory size > 0, or null"),
+    "mem_gb": (lambda v: v is None or (finite(v) and v > 0), "a memory size > 0, or null"),
 }
 
 
@@ -286,6 +238,6 @@ def validate_sweep(hydra_cfg: DictConfig) -> None:
     launcher = hydra_cfg.get("launcher") or {}
     for key, (ok, allowed) in LAUNCHER_RULES.items():
         if key in launcher:
-            _require(ok(launcher[key]), f"hydra.launcher.{key}", launcher[key], allowed)
+            require(ok(launcher[key]), f"hydra.launcher.{key}", launcher[key], allowed)
     size = (hydra_cfg.get("sweeper") or {}).get("max_batch_size")
-    _require(_positive_int_or_null(size), "hydra.sweeper.max_batch_size", size, "an integer >= 1, or null")
+    require(_positive_int_or_null(size), "hydra.sweeper.max_batch_size", size, "an integer >= 1, or null")

@@ -120,6 +120,19 @@ def optimal_return(P: np.ndarray, R: np.ndarray, start: int, terminal: tuple[int
     return float(V[start])
 
 
+def optimal_return_within(P: np.ndarray, R: np.ndarray, start: int, terminal: tuple[int, ...], horizon: int,
+                          gamma: float = 1.0) -> float:
+    """J* when an episode is cut after ``horizon`` steps: backward induction over the steps left
+    (the optimal policy may depend on them). What a time-limited agent can reach at best; with
+    gamma = 1 it approaches ``optimal_return`` from below as the horizon grows."""
+    live = np.ones(P.shape[0], dtype=bool)
+    live[list(terminal)] = False
+    V = np.zeros(P.shape[0])
+    for _ in range(int(horizon)):
+        V = np.where(live, (R + gamma * P @ V).max(axis=1), 0.0)
+    return float(V[start])
+
+
 @dataclass(frozen=True)
 class MemorylessOptimum:
     """Result of ``best_memoryless_policy``: the policy, its exact value, and the MDP bound J*."""

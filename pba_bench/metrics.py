@@ -34,16 +34,20 @@ def episodes_to_converge_by_successes(reached: np.ndarray, window: int, min_succ
     return _holds_from(counts >= min_successes, window)
 
 
-def summarize(curve: dict[str, np.ndarray], episodes_to_converge: int | None) -> dict:
-    """The deterministic part of ``summary.json``: sizes, early mean return, late success, convergence."""
+def summarize(curve: dict[str, np.ndarray], convergence: dict) -> dict:
+    """The deterministic part of ``summary.json``: sizes, early mean return, late success, and the env's
+    ``convergence`` fields (``converged``: True, False or None when the env has no rule;
+    ``episodes_to_converge``; the rule's own fields after them)."""
     env_return = curve["env_return"]
     reached = curve["reached_goal"]
+    extra = {k: v for k, v in convergence.items() if k not in ("converged", "episodes_to_converge")}
     return {
         "episodes": int(len(env_return)),
         "env_steps": int(curve["length"].sum()),
         "mean_return_first_100": float(env_return[:100].mean()),
         "success_rate_last_50": float(reached[-50:].mean()),
         "mean_return_last_10": float(env_return[-10:].mean()),
-        "converged": episodes_to_converge is not None,
-        "episodes_to_converge": episodes_to_converge,
+        "converged": convergence["converged"],
+        "episodes_to_converge": convergence["episodes_to_converge"],
+        **extra,
     }

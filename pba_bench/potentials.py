@@ -169,8 +169,10 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
     """
     name, path = scheme_cfg.name, scheme_cfg.get("potential")
     if name != "none" and not path:
-        raise ConfigError(f"scheme.potential={path} is not allowed: scheme={name} needs a potential, "
-                          "pkg.module:function")
+        kind = "state" if name in STATE_SCHEMES else "action"
+        raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: scheme={name} needs {'a state' if kind == 'state' else 'an action'} potential "
+                          f"{SIGNATURES[kind]} -> float and env={env_name} has none built in; set "
+                          f"scheme.{kind}_potential=pkg.module:function (or scheme.potential= for this scheme alone)")
     kwargs = scheme_cfg.get("potential_kwargs")
     kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
     return Scheme(name, for_scheme(name, env_name, path, kwargs), str(scheme_cfg.get("lookback_start", "zero")),

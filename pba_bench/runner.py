@@ -10,9 +10,8 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import build, exact, files, metrics, sweep
-from pba_bench import config as config_mod
-from pba_bench.envs import puddle_jump as pj
+from pba_bench import build, files, metrics, sweep
+from pba_bench.envs import registry
 from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
 
@@ -30,28 +29,10 @@ def trainer(algo: str):
     return {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}[algo]
 
 
-def optimal_return(env: config_mod.PuddleJumpConfig) -> float | None:
-    """J* of the fully observed env (the benchmark a converged policy must approach), time limit ignored."""
-    model = pj.exact_model(env.p_jump, False, pj.Layout.of(env))
-    return exact.optimal_return(model.P, model.R, model.start, model.terminal)
-
-
-def convergence(env, result: RunResult) -> tuple[dict, int | None]:
-    """The env's convergence rule: extra summary fields and ``episodes_to_converge`` (None if never).
-
-    Gridworld: the trailing mean return stays >= converge_fraction * J*. Mountain car: the goal is
-    reached in >= converge_min_successes of every trailing converge_window episodes to the end.
-    """
-    if env.name == "mountain_car":
-        n = metrics.episodes_to_converge_by_successes(result.curve["reached_goal"], env.converge_window,
-                                                      env.converge_min_successes)
-        return {}, n
-    j_star = optimal_return(env)
-    if j_star is None:
-        return {"j_star": None, "converge_threshold": None}, None
-    threshold = env.converge_fraction * j_star
-    n = metrics.episodes_to_converge_by_return(result.curve["env_return"], env.converge_window, threshold)
-    return {"j_star": j_star, "converge_threshold": threshold}, n
+def convergence(env, result: RunResult) -> dict:
+    """The env's convergence rule (its spec's ``convergence``): ``converged`` (None when the env
+    has no rule), ``episodes_to_converge`` and the rule's own fields."""
+    return registry.spec(env.name).convergence(env, result.curve)
 
 
 def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
@@ -72,8 +53,7 @@ def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
 def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
     """Write the curve, then the summary (last: it marks the run complete)."""
     files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
-    extra, n_conv = convergence(env, result)
-    summary = {"status": result.status, **metrics.summarize(result.curve, n_conv), **extra,
+    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(env, result)),
                "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
                           **(extra_timing or {})}}
     files.write_json(run_dir / files.SUMMARY, summary)
@@ -92,7 +72,7 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
         summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
                                                           cfg.scheme.terminal_potential, scheme)}
     else:
-        summary = {"task": cfg.task, **exact_analysis(env)}
+        summary = {"task": cfg.task, **registry.spec(env.name).exact_analysis(env)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
@@ -149,38 +129,6 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     return summaries
 
 
-def exact_analysis(env: config_mod.PuddleJumpConfig) -> dict:
-    """J*, the best memoryless policy at the aliased observation, its episode length, PBRS check.
-
-    The model follows the env's options (alias, aliased cell, puddle, goal reward); the PBRS check
-    uses the paper's potential (it holds for any state potential with phi(goal) = 0).
-    """
-    layout = pj.Layout.of(env)
-    model = pj.exact_model(env.p_jump, env.alias, layout)
-    best = exact.best_memoryless_policy(model)
-    twin = layout.observed_twin
-    aliased_obs = pj.state_index(*twin)
-    phi_s, _ = pj.paper_potential_tables()
-    shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
-    visits = best.evaluation.visits
-    return {
-        "p_jump": env.p_jump,
-        "alias": env.alias,
-        "j_star_mdp": best.j_star_mdp,
-        "j_best_memoryless": best.evaluation.J,
-        "certified_optimal": bool(best.j_star_mdp - best.evaluation.J < 1e-9),
-        "policy_at_aliased_observation": dict(zip(pj.ACTION_NAMES, best.pi[aliased_obs].tolist())),
-        "deterministic": bool(np.isin(best.pi, (0.0, 1.0)).all()),
-        "expected_episode_length": best.evaluation.expected_length,
-        # the observed twin first: one_line names the aliased observation by it (committed
-        # summaries have no key of their own for it)
-        "expected_visits": {f"{twin}": float(visits[pj.state_index(*twin)]),
-                            f"{layout.aliased_cell}": float(visits[pj.state_index(*layout.aliased_cell)])},
-        "j_pbrs_shaped": shaped.J,
-        "j_pbrs_shaped_plus_phi_s0": shaped.J + float(phi_s[model.start]),
-    }
-
-
 def one_line(summary: dict) -> str:
     """A short human summary of a run (a few lines for the experiments)."""
     task = summary.get("task", "train")
@@ -198,8 +146,9 @@ def one_line(summary: dict) -> str:
                 f"  expected visits {summary['expected_visits']}\n"
                 f"  expected episode length = {summary['expected_episode_length']:.6f}")
     conv = summary["episodes_to_converge"]
+    converged = ("at episode " + str(conv) if conv else "no") if summary["converged"] is not None else "n/a (no threshold)"
     status = "" if summary["status"] == "ok" else f"[{summary['status'].upper()}] "
     return status + (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
             f"success(last 50)={summary['success_rate_last_50']:.0%}  "
-            f"converged={'at episode ' + str(conv) if conv else 'no'}  "
+            f"converged={converged}  "
             f"{summary['env_steps']} steps in {summary['timing']['wall_s']:.2f}s")

@@ -17,7 +17,9 @@ import time
 
 import numpy as np
 
-from pba_bench.config import AcNNConfig, AcTabularConfig, MountainCarConfig, PuddleJumpConfig, SoftQConfig
+from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
+from pba_bench.envs.puddle_jump import PuddleJumpConfig
+from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.trainers import ac_nn, ac_tabular, soft_q
 
 

@@ -5,7 +5,8 @@ import pytest
 import torch
 
 from pba_bench import files, metrics
-from pba_bench.config import AcNNConfig, MountainCarConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.trainers import ac_nn
 
 ENV = MountainCarConfig()

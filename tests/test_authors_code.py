@@ -8,7 +8,8 @@ import pytest
 from composing import compose
 from pba_bench import build, exact, potentials, runner, shaping
 from pba_bench import paper_potentials as pp
-from pba_bench.config import AcTabularConfig, PuddleJumpConfig
+from pba_bench.config import AcTabularConfig
+from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular
 
@@ -92,7 +93,7 @@ def test_exact_model_follows_the_options():
 
 def test_experiment_exact_follows_the_reversed_alias():
     cfg = compose(["experiment=exact", "setting=authors_code"])
-    summary = runner.exact_analysis(build.to_objects(cfg)[0])
+    summary = pj.exact_analysis(build.to_objects(cfg)[0])
     assert list(summary["expected_visits"]) == ["(8, 9)", "(9, 8)"]  # the observed twin first
     assert summary["certified_optimal"]
 

@@ -91,7 +91,6 @@ def test_multirun_of_four(tmp_path):
     (["algo=sb3_a2c", "scheme=ahead"], "scheme=ahead"),
     (["algo=sb3_a2c", "+algo.hyperparams.seed=3"], "algo.hyperparams.seed=3"),
     (["algo=sb3_a2c", "+algo.hyperparams.n_step=3"], "n_step"),
-    (["algo=sb3_a2c", "env=mountain_car", "env.action_cost=1.0"], "env.action_cost=1.0"),
     (["seed=1.5"], "seed=1.5"),
     (["seed=abc"], "seed=abc"),
     (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
@@ -101,7 +100,7 @@ def test_multirun_of_four(tmp_path):
     (["algo=soft_q", "scheme=pbrs", "scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
     (["experiment=exact", "env.p_jump=0"], "env.p_jump=0"),
     (["env=mountain_car"], "algo=ac_tabular"),
-    (["algo=ac_nn"], "algo=ac_nn"),
+    (["env=mountain_car", "algo=soft_q"], "algo=soft_q"),
     (["env=mountain_car", "algo=ac_nn", "env.action_cost=-1"], "env.action_cost=-1"),
     (["env=mountain_car", "algo=ac_nn", "algo.hidden=[64,0]"], "algo.hidden=[64, 0]"),
     (["env=mountain_car", "algo=ac_nn", "algo.dtype=float16"], "algo.dtype=float16"),
@@ -124,12 +123,12 @@ def test_unknown_choice_lists_valid_ones(tmp_path):
 
 
 def test_algo_that_cannot_train_env_is_rejected():
-    from pba_bench import config
+    from composing import compose
 
-    cfg = OmegaConf.create({"algo": {"name": "ac_tabular", "gamma": 1.0}, "env": {"name": "mountain_car"},
-                            "scheme": {"name": "none"}, "episodes": 1, "task": "train", "seed": 0})
-    with pytest.raises(ConfigError, match="algo=ac_tabular"):
-        config.validate(cfg)
+    from pba_bench import build
+
+    with pytest.raises(ConfigError, match=r"algo=ac_tabular is not allowed: env=mountain_car has observations Box\(2,\)"):
+        build.check(compose(["env=mountain_car"]))
 
 
 def test_configs_ship_in_the_wheel_and_the_app_runs_from_it(tmp_path):

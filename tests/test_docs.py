@@ -11,12 +11,13 @@ from pathlib import Path
 import pytest
 
 from pba_bench import config
+from pba_bench.envs import registry
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
 LINK = re.compile(r"!?\[[^\]]*\]\(([^)\s]+)\)")
 LONG = "long-running"
-# Mountain-car and SB3 lines run on a tiny budget; gridworld lines run as written (seconds).
+# Mountain-car, SB3 and env=gym lines run on a tiny budget; gridworld lines run as written (seconds).
 TINY = ["episodes=2", "env.max_episode_steps=30"]
 
 
@@ -59,7 +60,7 @@ def test_every_readme_shell_line_runs_or_is_marked_long_running(tmp_path):
             command = command.strip()
             if not command or LONG in comment:
                 continue
-            if "mountain_car" in command or "algo=sb3" in command:
+            if "mountain_car" in command or "algo=sb3" in command or "env=gym" in command:
                 command += " " + " ".join(TINY)
             proc = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
                                   timeout=600)
@@ -68,6 +69,13 @@ def test_every_readme_shell_line_runs_or_is_marked_long_running(tmp_path):
             ran += 1
     assert ran >= 3
     assert (tmp_path / "outputs/sweeps/quick/convergence_table.md").is_file()
+
+
+def test_the_readmes_own_environment_is_the_shipped_example():
+    from pba_bench.examples import corridor
+
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
+    assert blocks == [Path(corridor.__file__).read_text()]
 
 
 def _sections(text: str) -> dict[str, str]:
@@ -82,8 +90,8 @@ def _documented_keys(section: str) -> set[str]:
 def _schemas():
     yield "Top-level keys", config.Config
     yield "`scheme`", config.SchemeConfig
-    for name, schema in config.ENV_SCHEMAS.items():
-        yield f"`env={name}`", schema
+    for name, spec in registry.ENVS.items():
+        yield f"`env={name}`", spec.schema
     for name, schema in config.ALGO_SCHEMAS.items():
         yield f"`algo={name}`", schema
 

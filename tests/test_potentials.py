@@ -11,7 +11,8 @@ import pytest
 
 from pba_bench import paper_potentials as pp
 from pba_bench import potentials
-from pba_bench.config import AcNNConfig, MountainCarConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.errors import ConfigError, PotentialError
 from pba_bench.potentials import Potential
 

@@ -169,7 +169,8 @@ def test_a_batch_may_mix_seeds_schemes_and_learning_rates(tmp_path, monkeypatch)
 
 
 def test_the_batched_trainer_itself_refuses_members_of_different_networks():
-    from pba_bench.config import AcNNConfig, MountainCarConfig
+    from pba_bench.config import AcNNConfig
+    from pba_bench.envs.mountain_car import MountainCarConfig
     from pba_bench.trainers import ac_nn
 
     env = MountainCarConfig(max_episode_steps=5)

@@ -8,7 +8,9 @@ import pandas as pd
 import pytest
 
 from pba_bench import files, potentials
-from pba_bench.config import MountainCarConfig, PuddleJumpConfig, Sb3Config
+from pba_bench.config import Sb3Config
+from pba_bench.envs.puddle_jump import PuddleJumpConfig
+from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.potentials import Potential
 from pba_bench.trainers import sb3
 

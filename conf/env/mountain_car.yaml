@@ -9,3 +9,5 @@ max_episode_steps: 999   # gymnasium's time limit (truncation bootstraps from V(
 default_episodes: 250
 converge_window: 10      # converged: the goal reached in >= 8 of the last 10 episodes (and from then on)
 converge_min_successes: 8
+state_potential: pba_bench.paper_potentials:mountain_car_pbrs   # the built-in potentials scheme.state_potential / action_potential default to
+action_potential: pba_bench.paper_potentials:mountain_car_pba

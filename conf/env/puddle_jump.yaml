@@ -10,3 +10,5 @@ max_episode_steps: 500   # time limit (truncation bootstraps from V(s')); the pa
 default_episodes: 300
 converge_window: 10      # converged: trailing-10 mean env_return stays >= 0.95 * J* to the end
 converge_fraction: 0.95
+state_potential: pba_bench.paper_potentials:puddle_jump_pbrs   # the built-in potentials scheme.state_potential / action_potential default to
+action_potential: pba_bench.paper_potentials:puddle_jump_pba

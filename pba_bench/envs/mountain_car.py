@@ -14,9 +14,31 @@ Reward: 100 on reaching the goal minus ``action_cost * a**2`` (gymnasium: 0.1; t
 from __future__ import annotations
 
 import math
+from dataclasses import dataclass
 
+import gymnasium as gym
 import numba
 import numpy as np
+
+from pba_bench import metrics
+from pba_bench.config import finite, require
+from pba_bench.envs.spec import EnvSpec, NoStats
+
+
+
+@dataclass
+class MountainCarConfig:
+    """``env=mountain_car``: gymnasium's continuous mountain car (conf/env/mountain_car.yaml)."""
+
+    name: str = "mountain_car"
+    action_cost: float = 0.1  # reward = 100 * reached_goal - action_cost * a**2 (gymnasium: 0.1)
+    max_episode_steps: int = 999  # gymnasium's time limit
+    default_episodes: int = 250
+    converge_window: int = 10  # converged: the goal reached in >= converge_min_successes ...
+    converge_min_successes: int = 8  # ... of the last converge_window episodes (and from then on)
+    state_potential: str | None = "pba_bench.paper_potentials:mountain_car_pbrs"  # the env's built-in potentials
+    action_potential: str | None = "pba_bench.paper_potentials:mountain_car_pba"
+
 
 GYM_ID = "MountainCarContinuous-v0"
 MAX_EPISODE_STEPS = 999
@@ -116,9 +138,13 @@ class BatchedMountainCar:
             self.fresh[i] = True
             self.elapsed[i] = 0
 
+    infos = None  # gymnasium's info is {} at every step
+
     def step(self, action: np.ndarray, active: np.ndarray | None = None):
-        """Advance the agents in ``active`` (all by default); the others keep their state."""
-        action = np.asarray(action, dtype=np.float32)
+        """Advance the agents in ``active`` (all by default); the others keep their state.
+
+        ``action``: (N,) or (N, 1) float32, already clipped."""
+        action = np.asarray(action, dtype=np.float32).reshape(self.n)
         if active is None or active.all():
             idx = slice(None)
         else:
@@ -135,3 +161,73 @@ class BatchedMountainCar:
         if active is not None:
             truncated &= active
         return self.observe(), full_reward, full_term, truncated
+
+
+class ActionCost(gym.Wrapper):
+    """Gymnasium's env with another action cost: reward 100 at the goal - cost * a**2 (the twin's formula)."""
+
+    def __init__(self, env: gym.Env, cost: float):
+        super().__init__(env)
+        self.cost = float(cost)
+
+    def step(self, action):
+        obs, _, terminated, truncated, info = self.env.step(action)
+        a = float(np.asarray(action, np.float32).reshape(-1)[0])
+        return obs, (100.0 if terminated else 0.0) - a ** 2 * self.cost, terminated, truncated, info
+
+
+def make(env_cfg) -> gym.Env:
+    """``gymnasium.make("MountainCarContinuous-v0")`` with the config's time limit and action cost."""
+    env = gym.make(GYM_ID, max_episode_steps=env_cfg.max_episode_steps)
+    return env if env_cfg.action_cost == GYM_ACTION_COST else ActionCost(env, env_cfg.action_cost)
+
+
+def scale_observation(obs: np.ndarray) -> np.ndarray:
+    """Position [-1.2, 0.6] and velocity [-0.07, 0.07] mapped to about [-1, 1] (float64)."""
+    obs = np.asarray(obs, np.float64)
+    return np.stack([(obs[..., 0] + 0.3) / 0.9, obs[..., 1] / MAX_SPEED], axis=-1)
+
+
+class MotionStats(NoStats):
+    """Per episode: the highest position reached and the mean |action| (what tells a car that
+    never tried from one that pushed and failed)."""
+
+    columns = ("max_position", "mean_abs_action")
+
+    def __init__(self, n: int):
+        super().__init__(n)
+        self.max_pos, self.abs_a = np.full(n, -np.inf), np.zeros(n)
+
+    def step(self, obs2, action, active):
+        self.max_pos = np.where(active, np.maximum(self.max_pos, obs2[:, 0]), self.max_pos)
+        self.abs_a += np.where(active, np.abs(np.asarray(action).reshape(self.n)), 0.0)
+
+    def end(self, i, length):
+        out = (float(self.max_pos[i]), self.abs_a[i] / length)
+        self.max_pos[i], self.abs_a[i] = -np.inf, 0.0
+        return out
+
+
+def convergence(env_cfg, curve: dict) -> dict:
+    """Table 1's rule: the goal reached in >= converge_min_successes of every trailing
+    converge_window episodes, to the end."""
+    n = metrics.episodes_to_converge_by_successes(curve["reached_goal"], env_cfg.converge_window,
+                                                  env_cfg.converge_min_successes)
+    return {"converged": n is not None, "episodes_to_converge": n}
+
+
+def validate(cfg) -> None:
+    """``ConfigError`` for mountain car's keys."""
+    e = cfg.env
+    require(finite(e.action_cost) and e.action_cost >= 0, "env.action_cost", e.action_cost, "a finite cost >= 0")
+    require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
+    require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
+    require(1 <= e.converge_min_successes <= e.converge_window, "env.converge_min_successes",
+            e.converge_min_successes, f"an integer in [1, env.converge_window={e.converge_window}]")
+
+
+SPEC = EnvSpec(name="mountain_car", schema=MountainCarConfig, make=make, convergence=convergence, validate=validate,
+               episode_stats=MotionStats, scale_observation=scale_observation,
+               batched_twin=lambda env_cfg, seeds: BatchedMountainCar(seeds, env_cfg.action_cost,
+                                                                      env_cfg.max_episode_steps),
+               probe=lambda potential, env_cfg: probe_potential(potential))

@@ -19,14 +19,39 @@ same tables the compiled trainers and the exact model use.
 from __future__ import annotations
 
 import functools
-from dataclasses import dataclass
+from dataclasses import dataclass, field
 
 import gymnasium as gym
 import numba
 import numpy as np
 
-from pba_bench import potentials
-from pba_bench.config import PUDDLE_MODES
+from pba_bench import exact, metrics, potentials
+from pba_bench.config import require
+from pba_bench.envs import tabular
+from pba_bench.envs.spec import EnvSpec
+
+PUDDLE_MODES = ("block", "restart")
+ALIASED_CELLS = ([8, 9], [9, 8])
+
+
+
+@dataclass
+class PuddleJumpConfig:
+    """``env=puddle_jump``: the paper's gridworld (conf/env/puddle_jump.yaml)."""
+
+    name: str = "puddle_jump"
+    p_jump: float = 0.2
+    alias: bool = True
+    max_episode_steps: int = 500
+    default_episodes: int = 300
+    converge_window: int = 10  # trailing window of the convergence test
+    converge_fraction: float = 0.95  # ... whose mean env_return must stay >= fraction * J*
+    puddle: str = "block"  # block (stay in place) | restart (back to the start: the authors' code)
+    aliased_cell: list[int] = field(default_factory=lambda: [8, 9])  # the true cell observed as its mirror
+    goal_reward: float = 999.95  # the reward of the step reaching the goal (-0.05 + 1000; the authors': 1000)
+    state_potential: str | None = "pba_bench.paper_potentials:puddle_jump_pbrs"  # the env's built-in potentials
+    action_potential: str | None = "pba_bench.paper_potentials:puddle_jump_pba"
+
 
 SIZE = 10
 N_STATES = SIZE * SIZE
@@ -286,3 +311,114 @@ def paper_potential_tables() -> tuple[np.ndarray, np.ndarray]:
     phi_s, _ = potential_tables(potentials.for_scheme("pbrs", "puddle_jump"), alias=True)
     _, phi_sa = potential_tables(potentials.for_scheme("back", "puddle_jump"), alias=True)
     return phi_s, phi_sa
+
+
+@functools.lru_cache(maxsize=64)
+def outcome_model(p_jump: float, layout: Layout = Layout()) -> tabular.OutcomeModel:
+    """The grid as outcome tables (``pba_bench.envs.tabular``), replaying ``transition`` draw for draw.
+
+    A jump from row 1 or 3 has two outcomes, success and staying; it succeeds when the draw is
+    below ``p_jump`` (so ``cum`` = [p_jump, inf]); every other move has one and draws nothing.
+    The start is fixed.
+    """
+    target, random_jump = layout.tables()
+    outcomes = []
+    for s in range(N_STATES):
+        row = []
+        for a in range(N_ACTIONS):
+            moves = [(p_jump, int(target[s, a])), (1.0 - p_jump, s)] if random_jump[s, a] else [(1.0, int(target[s, a]))]
+            row.append([(p, s2, layout.goal_reward if s2 == GOAL_STATE else STEP_REWARD, s2 == GOAL_STATE)
+                        for p, s2 in moves])
+        outcomes.append(row)
+    cum = np.full((N_STATES, N_ACTIONS, 2), np.inf)
+    cum[:, :, 0] = np.where(random_jump, p_jump, np.inf)
+    start_probs = np.zeros(N_STATES)
+    start_probs[START_STATE] = 1.0
+    return tabular.from_outcomes(outcomes, start_probs, draws=random_jump.copy(), cum=cum, draw_start=False,
+                                 obs_of=layout.obs_of_state())
+
+
+def _layout(env_cfg) -> Layout:
+    return Layout.of(env_cfg)
+
+
+def make(env_cfg) -> gym.Env:
+    """``gymnasium.make("pba_bench/PuddleJump-v0")`` with the config's options and time limit."""
+    return gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, max_episode_steps=env_cfg.max_episode_steps,
+                    **_layout(env_cfg).env_kwargs())
+
+
+def optimal_return(env_cfg) -> float | None:
+    """J* of the fully observed env (the benchmark a converged policy must approach), time limit ignored."""
+    model = exact_model(env_cfg.p_jump, False, _layout(env_cfg))
+    return exact.optimal_return(model.P, model.R, model.start, model.terminal)
+
+
+def convergence(env_cfg, curve: dict) -> dict:
+    """The paper's gridworld rule: the trailing ``converge_window`` mean return stays >= converge_fraction * J*."""
+    j_star = optimal_return(env_cfg)
+    if j_star is None:
+        return {"converged": False, "episodes_to_converge": None, "j_star": None, "converge_threshold": None}
+    threshold = env_cfg.converge_fraction * j_star
+    n = metrics.episodes_to_converge_by_return(curve["env_return"], env_cfg.converge_window, threshold)
+    return {"converged": n is not None, "episodes_to_converge": n, "j_star": j_star, "converge_threshold": threshold}
+
+
+def validate(cfg) -> None:
+    """``ConfigError`` for the gridworld's keys."""
+    e = cfg.env
+    require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")
+    require(e.max_episode_steps >= 1, "env.max_episode_steps", e.max_episode_steps, "an integer >= 1")
+    require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
+    require(e.p_jump > 0 or cfg.task != "exact", "env.p_jump", e.p_jump,
+            "> 0 for experiment=exact (at p_jump = 0 the goal is unreachable and no policy has a value)")
+    require(0.0 < e.converge_fraction <= 1.0, "env.converge_fraction", e.converge_fraction, "a fraction in (0, 1]")
+    require(e.puddle in PUDDLE_MODES, "env.puddle", e.puddle, f"one of {list(PUDDLE_MODES)}")
+    cell_ = list(e.aliased_cell)
+    require(cell_ in ALIASED_CELLS, "env.aliased_cell", cell_, f"one of {list(ALIASED_CELLS)} "
+            "(the true cell observed as the other)")
+    require(isinstance(e.goal_reward, (int, float)) and np.isfinite(e.goal_reward), "env.goal_reward",
+            e.goal_reward, "a finite number")
+
+
+def tabulate(potential, env_cfg) -> tuple[np.ndarray, np.ndarray]:
+    """The potential's tables over true states (``potential_tables``)."""
+    layout = _layout(env_cfg)
+    return potential_tables(potential, layout.alias, layout.aliased_cell)
+
+
+def exact_analysis(env_cfg) -> dict:
+    """J*, the best memoryless policy at the aliased observation, its episode length, PBRS check.
+
+    The model follows the env's options (alias, aliased cell, puddle, goal reward); the PBRS check
+    uses the paper's potential (it holds for any state potential with phi(goal) = 0).
+    """
+    layout = _layout(env_cfg)
+    model = exact_model(env_cfg.p_jump, env_cfg.alias, layout)
+    best = exact.best_memoryless_policy(model)
+    twin = layout.observed_twin
+    aliased_obs = state_index(*twin)
+    phi_s, _ = paper_potential_tables()
+    shaped = exact.evaluate(model, best.pi, 1.0, reward=exact.pbrs_reward(model, phi_s, 1.0))
+    visits = best.evaluation.visits
+    return {
+        "p_jump": env_cfg.p_jump,
+        "alias": env_cfg.alias,
+        "j_star_mdp": best.j_star_mdp,
+        "j_best_memoryless": best.evaluation.J,
+        "certified_optimal": bool(best.j_star_mdp - best.evaluation.J < 1e-9),
+        "policy_at_aliased_observation": dict(zip(ACTION_NAMES, best.pi[aliased_obs].tolist())),
+        "deterministic": bool(np.isin(best.pi, (0.0, 1.0)).all()),
+        "expected_episode_length": best.evaluation.expected_length,
+        # the observed twin first: one_line names the aliased observation by it (committed
+        # summaries have no key of their own for it)
+        "expected_visits": {f"{twin}": float(visits[state_index(*twin)]),
+                            f"{layout.aliased_cell}": float(visits[state_index(*layout.aliased_cell)])},
+        "j_pbrs_shaped": shaped.J,
+        "j_pbrs_shaped_plus_phi_s0": shaped.J + float(phi_s[model.start]),
+    }
+
+
+SPEC = EnvSpec(name="puddle_jump", schema=PuddleJumpConfig, make=make, convergence=convergence, validate=validate,
+               tabular_model=lambda env_cfg: outcome_model(float(env_cfg.p_jump), _layout(env_cfg)),
+               tabulate=tabulate, probe=tabulate, exact_analysis=exact_analysis, first_advice_action=UP)

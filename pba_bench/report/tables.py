@@ -16,11 +16,14 @@ def _label(keys: list[str], values) -> str:
 def convergence_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     """Per group: runs, % converged with a Wilson 95 % CI, episodes to converge (median, IQR; a run
     that never converged counts as more than its episodes), mean return over the first 100 episodes
-    with a bootstrap 95 % CI."""
+    with a bootstrap 95 % CI. Runs of an env without a convergence rule (``converged: null``) have
+    no verdict: a group of only those has no percentage (NaN)."""
     rows = []
     for values, g in (runs.groupby(keys, sort=True, dropna=False) if keys else [((), runs)]):
-        n, k = len(g), int(g["converged"].astype(bool).sum())
-        low, high = stats.wilson_interval(k, n)
+        n = len(g)
+        verdicts = g["converged"].dropna()
+        k = int(verdicts.astype(bool).sum())
+        low, high = stats.wilson_interval(k, len(verdicts)) if len(verdicts) else (np.nan, np.nan)
         # Never converged = +inf; quartiles by the "lower" method are observed values, so one that
         # lands on a never-converged run reads "> episodes" instead of interpolating with inf.
         etc = g["episodes_to_converge"].astype(float).fillna(np.inf).to_numpy()
@@ -28,7 +31,8 @@ def convergence_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
         first100 = g["mean_return_first_100"].to_numpy(float)
         m_low, m_high = stats.bootstrap_mean_ci(first100)
         rows.append({**dict(zip(keys, values if isinstance(values, tuple) else (values,))),
-                     "runs": n, "converged": k, "converged_pct": 100 * k / n,
+                     "runs": n, "converged": k,
+                     "converged_pct": 100 * k / len(verdicts) if len(verdicts) else np.nan,
                      "converged_ci_low_pct": 100 * low, "converged_ci_high_pct": 100 * high,
                      "episodes_to_converge_median": med, "episodes_to_converge_q25": q25,
                      "episodes_to_converge_q75": q75, "episodes": int(g["episodes"].max()),
@@ -47,7 +51,8 @@ def convergence_markdown(table: pd.DataFrame, keys: list[str], title: str) -> st
             "mean return, first 100 episodes (95 % bootstrap CI)"]
     lines = [f"## {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table.iterrows():
-        conv = f"{r.converged_pct:.0f} % ({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f} %)"
+        conv = (f"{r.converged_pct:.0f} % ({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f} %)"
+                if np.isfinite(r.converged_pct) else "n/a (the env has no threshold)")
         etc = (f"{_episodes(r.episodes_to_converge_median, r.episodes)} "
                f"[{_episodes(r.episodes_to_converge_q25, r.episodes)}, {_episodes(r.episodes_to_converge_q75, r.episodes)}]")
         ret = f"{r.mean_return_first_100:.2f} ({r.mean_return_first_100_ci_low:.2f}, {r.mean_return_first_100_ci_high:.2f})"

@@ -1,20 +1,25 @@
-"""Neural AC-PBA on continuous mountain car, many independent agents trained in lockstep.
+"""Neural AC-PBA (Algorithm AC-PBA with MLPs), many independent agents trained in lockstep, on any env
+with Box or Discrete observations and actions (``pba_bench.trainers.spaces``).
 
-Each agent (member) is one run: its own seed, scheme and learning rates. Gaussian policy whose
-mean and standard deviation (softplus + 1e-5) come from an MLP, MLP critic; both tanh, PyTorch's
+Each agent (member) is one run: its own seed, scheme and learning rates. The policy MLP emits a
+diagonal Gaussian (Box actions: means, then standard deviations via softplus + 1e-5) or the
+logits of a categorical (Discrete actions); the critic is an MLP too; both tanh, PyTorch's
 default init under the member's seed. One update per env step, with AC-PBA's step order, TD error
 and actor targets from ``shaping.shaped_td`` (look-ahead draws a' before the update and adds
 phi(s,a) back; time-limit truncation bootstraps; terminal potentials and V are 0). The critic
-ascends delta * grad V (the paper's minus sign is a typo). The sampled action is clipped to
-[-1, 1] for the env; the log-prob uses the unclipped sample, potentials the clipped action
-(what the env runs, and what a shaping wrapper sees).
+ascends delta * grad V (the paper's minus sign is a typo). A Gaussian sample is clipped to the
+bounds for the env; the log-prob uses the unclipped sample, potentials the clipped action (what
+the env runs, and what a shaping wrapper sees).
 
 Batching: every agent's parameters (policy, then value) are one row of a (N, P) tensor, viewed
 per layer; forward passes are ``baddbmm`` over the agent axis, and Adam is applied elementwise
 with per-agent learning rates and step counts, so agents stay exactly independent and a
-finished or diverged agent is simply masked out. The seed fixes the initial networks
-(``torch.manual_seed``), the start states (``default_rng(seed)``, gymnasium's reset stream) and
-the action noise (``default_rng([seed, 1])``), identically for every scheme.
+finished or diverged agent is simply masked out. The agents step their env's compiled twin if
+its spec has one (mountain car), else one gymnasium env each (``pba_bench.envs.vector``), and
+each agent's potentials get its own info dict. The seed fixes the initial networks
+(``torch.manual_seed``), the env (``reset(seed=seed)``, then ``reset()``) and the action noise
+(``default_rng([seed, 1])``: standard normals, or one uniform per categorical draw), identically
+for every scheme.
 
 ``train_reference`` is the plain single-agent loop over ``gymnasium.make`` with ``nn.Module``s and
 ``torch.optim.Adam``: the oracle the batched trainer is tested against.
@@ -26,17 +31,18 @@ import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
-import gymnasium as gym
 import numba
 import numpy as np
 import torch
 from torch import nn
 
 from pba_bench import potentials, shaping
-from pba_bench.config import AcNNConfig, MountainCarConfig
-from pba_bench.envs import mountain_car as mc
+from pba_bench.config import AcNNConfig
+from pba_bench.envs import registry
+from pba_bench.envs.vector import GymBatch
 from pba_bench.errors import BatchMismatchError
-from pba_bench.trainers.result import MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
+from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
+from pba_bench.trainers.spaces import ActionHead, action_head, observation_encoder
 
 NOISE_BLOCK = 1024
 SIGMA_FLOOR = 1e-5
@@ -53,11 +59,6 @@ class Member:
     seed: int
 
 
-def _env_action(sample: np.ndarray) -> np.ndarray:
-    """The action the env runs for a policy sample: clipped to [-1, 1], float32."""
-    return np.clip(np.asarray(sample, np.float64), -1.0, 1.0).astype(np.float32)
-
-
 def _potential_groups(schemes: list[potentials.Scheme], kind: str) -> list[tuple[potentials.Potential, np.ndarray]]:
     """(potential, the agents using it) for every distinct potential of ``kind`` among the members."""
     groups: dict[potentials.Potential, list[int]] = {}
@@ -67,23 +68,24 @@ def _potential_groups(schemes: list[potentials.Scheme], kind: str) -> list[tuple
     return [(pot, np.array(idx)) for pot, idx in groups.items()]
 
 
-def _evaluate(groups, where: np.ndarray, obs: np.ndarray, actions: np.ndarray | None) -> np.ndarray:
-    """Each agent's potential at its (obs[, action]) where ``where`` holds, 0 elsewhere (float64).
+def _evaluate(groups, where: np.ndarray, obs: np.ndarray, actions: np.ndarray | None,
+              infos: list[dict] | None) -> np.ndarray:
+    """Each agent's potential at its (obs[, action], info) where ``where`` holds, 0 elsewhere (float64).
 
-    Potentials are never evaluated at a terminal state (the caller masks it out): they are 0 there.
+    ``infos`` None means every info is {} (a compiled twin): then one (vectorized) call per
+    potential; otherwise one call per agent with its own info. Potentials are never evaluated at
+    a terminal state (the caller masks it out): they are 0 there.
     """
     out = np.zeros(len(obs))
     for pot, idx in groups:
         idx = idx[where[idx]]
-        if idx.size:
-            out[idx] = pot.many(obs[idx], None if actions is None else actions[idx, None], {})  # gymnasium's info is {}
+        if not idx.size:
+            continue
+        if infos is None:
+            out[idx] = pot.many(obs[idx], None if actions is None else actions[idx], {})
+        else:
+            out[idx] = [pot(obs[i], infos[i], None if actions is None else actions[i]) for i in idx]
     return out
-
-
-def scale_observation(obs: np.ndarray) -> np.ndarray:
-    """Position [-1.2, 0.6] and velocity [-0.07, 0.07] mapped to about [-1, 1] (float64)."""
-    obs = np.asarray(obs, np.float64)
-    return np.stack([(obs[..., 0] + 0.3) / 0.9, obs[..., 1] / mc.MAX_SPEED], axis=-1)
 
 
 def _mlp(sizes: list[int]) -> nn.Sequential:
@@ -95,31 +97,38 @@ def _mlp(sizes: list[int]) -> nn.Sequential:
     return nn.Sequential(*layers)
 
 
-def init_networks(seed: int, hidden: list[int], dtype: str) -> tuple[nn.Sequential, nn.Sequential]:
-    """(policy, value) MLPs with PyTorch's default init under ``torch.manual_seed(seed)``."""
+def init_networks(seed: int, hidden: list[int], dtype: str, obs_width: int = 2,
+                  head_width: int = 2) -> tuple[nn.Sequential, nn.Sequential]:
+    """(policy, value) MLPs with PyTorch's default init under ``torch.manual_seed(seed)``: the policy
+    maps ``obs_width`` inputs to ``head_width`` outputs, the value to one (defaults: mountain car)."""
     with torch.random.fork_rng():
         torch.manual_seed(seed)
-        policy = _mlp([2, *hidden, 2])
-        value = _mlp([2, *hidden, 1])
+        policy = _mlp([obs_width, *hidden, head_width])
+        value = _mlp([obs_width, *hidden, 1])
     return policy.to(DTYPES[dtype]), value.to(DTYPES[dtype])
 
 
-def _log_prob(mean, std, action):
-    return torch.distributions.Normal(mean, std, validate_args=False).log_prob(action)
+def _noise_block(rng: np.random.Generator, head: ActionHead) -> np.ndarray:
+    """The next ``NOISE_BLOCK`` draws of one agent: rows of n standard normals, or uniforms."""
+    if head.kind == "categorical":
+        return rng.random(NOISE_BLOCK)
+    return rng.standard_normal((NOISE_BLOCK, head.n))
 
 
 class Noise:
-    """Per-agent standard normals from ``default_rng([seed, 1])``, drawn in blocks (same stream)."""
+    """Per-agent action noise from ``default_rng([seed, 1])``, drawn in blocks (the same stream as
+    one draw at a time): a row of n standard normals per Gaussian sample, one uniform per categorical."""
 
-    def __init__(self, seeds: list[int]):
+    def __init__(self, seeds: list[int], head: ActionHead):
+        self.head = head
         self.rngs = [np.random.default_rng([int(s), 1]) for s in seeds]
-        self.buf = np.stack([r.standard_normal(NOISE_BLOCK) for r in self.rngs])
+        self.buf = np.stack([_noise_block(r, head) for r in self.rngs])
         self.ptr = np.zeros(len(seeds), dtype=np.int64)
 
     def draw(self, agents: np.ndarray) -> np.ndarray:
         """One draw for each agent index in ``agents`` (an empty or any-order index array)."""
         for i in agents[self.ptr[agents] >= NOISE_BLOCK]:
-            self.buf[i] = self.rngs[i].standard_normal(NOISE_BLOCK)
+            self.buf[i] = _noise_block(self.rngs[i], self.head)
             self.ptr[i] = 0
         out = self.buf[agents, self.ptr[agents]]
         self.ptr[agents] += 1
@@ -216,22 +225,57 @@ class MaskedAdam:
                      f(1 / (1 - self.b1 ** self.t)), f(math.sqrt(1 - self.b2 ** self.t)))
 
 
-def _policy_head(params: StackedParams, x: np.ndarray, dtype) -> tuple[torch.Tensor, torch.Tensor]:
-    """(mean, std) of every agent's Gaussian policy at scaled observations ``x`` (N, 2)."""
-    head = params.forward("policy", torch.from_numpy(x).to(dtype)[:, None, :])[:, 0, :]
-    return head[:, 0], nn.functional.softplus(head[:, 1]) + SIGMA_FLOOR
+def log_prob(head: ActionHead, out: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
+    """log pi(action) per row of policy outputs ``out`` (k, width): a diagonal Gaussian's, summed over
+    its dimensions, or a categorical's."""
+    if head.kind == "categorical":
+        return torch.log_softmax(out, dim=-1).gather(-1, action[..., None])[..., 0]
+    mean, std = out[..., :head.n], nn.functional.softplus(out[..., head.n:]) + SIGMA_FLOOR
+    return torch.distributions.Normal(mean, std, validate_args=False).log_prob(action).sum(-1)
 
 
-def _sample(mean: torch.Tensor, std: torch.Tensor, noise: Noise, agents: np.ndarray) -> torch.Tensor:
-    """a = mean + std * eps for ``agents`` (one noise draw each); 0 for the others."""
-    out = torch.zeros(mean.shape[0], dtype=mean.dtype)
+def sample(head: ActionHead, out: torch.Tensor, noise: np.ndarray) -> torch.Tensor:
+    """Policy samples for rows of outputs ``out`` (k, width) with their noise draws: mean + std * eps
+    (k, n), or the categorical's inverse CDF at uniforms (k,) (the first action whose cumulative
+    probability exceeds the draw)."""
+    out = out.detach()
+    if head.kind == "categorical":
+        cum = torch.cumsum(torch.softmax(out, dim=-1), dim=-1)
+        u = torch.from_numpy(np.asarray(noise, np.float64)).to(out.dtype)
+        return (cum[..., :-1] <= u[..., None]).sum(-1)
+    mean, std = out[..., :head.n], nn.functional.softplus(out[..., head.n:]) + SIGMA_FLOOR
+    return mean + std * torch.from_numpy(np.asarray(noise)).to(out.dtype)
+
+
+def _policy_out(params: StackedParams, x: np.ndarray, dtype) -> torch.Tensor:
+    """Every agent's policy outputs at encoded observations ``x`` (N, width)."""
+    return params.forward("policy", torch.from_numpy(x).to(dtype)[:, None, :])[:, 0, :]
+
+
+def _sample(head: ActionHead, out: torch.Tensor, noise: Noise, agents: np.ndarray) -> torch.Tensor:
+    """Samples for ``agents`` (one noise draw each); 0 for the others."""
+    shape = (out.shape[0],) if head.kind == "categorical" else (out.shape[0], head.n)
+    result = torch.zeros(shape, dtype=torch.int64 if head.kind == "categorical" else out.dtype)
     if agents.size:
-        eps = torch.from_numpy(noise.draw(agents)).to(mean.dtype)
-        out[agents] = (mean.detach()[agents] + std.detach()[agents] * eps)
-    return out
+        result[agents] = sample(head, out[agents], noise.draw(agents))
+    return result
 
 
-def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
+def _env_batch(env, seeds: list[int], head: ActionHead):
+    env_spec = registry.spec(env.name)
+    if env_spec.batched_twin is not None:
+        return env_spec.batched_twin(env, seeds)
+    return GymBatch(lambda: env_spec.make(env), seeds, head.for_env)
+
+
+def _layout(env):
+    """(encode, obs width, action head) of an env config's spaces."""
+    obs_space, act_space = registry.spaces(env)
+    encode, width = observation_encoder(obs_space, registry.spec(env.name).scale_observation)
+    return encode, width, action_head(act_space)
+
+
+def train_batch(env, members: list[Member], episodes: int,
                 on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
 
@@ -248,7 +292,9 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
             raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
                                      f"but they have {sorted(set(map(str, values)))}")
     dtype = DTYPES[algo0.dtype]
-    params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype) for m in members], dtype)
+    encode, obs_width, head = _layout(env)
+    params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
+                            for m in members], dtype)
     lr_actor = torch.tensor([m.algo.lr_actor for m in members], dtype=dtype)
     lr_critic = torch.tensor([m.algo.lr_critic for m in members], dtype=dtype)
     lr = torch.where(params.is_policy, lr_actor[params.agent_of], lr_critic[params.agent_of])
@@ -258,45 +304,51 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
     codes = np.array([shaping.scheme_id(sc.name) for sc in schemes])
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
-    cars = mc.BatchedMountainCar([m.seed for m in members], env.action_cost, env.max_episode_steps)
-    noise = Noise([m.seed for m in members])
+    envs = _env_batch(env, [m.seed for m in members], head)
+    stats = registry.spec(env.name).episode_stats(n)
+    noise = Noise([m.seed for m in members], head)
     everyone = np.arange(n)
 
     active = np.ones(n, dtype=bool)
     status = ["ok"] * n
     done_episodes = np.zeros(n, dtype=np.int64)
-    curves = [empty_curve(MOUNTAIN_CAR_COLUMNS) for _ in members]
-    ep_ret, ep_shaped, ep_max_pos, ep_abs_a = np.zeros(n), np.zeros(n), np.full(n, -np.inf), np.zeros(n)
-    cars.reset(everyone)
-    obs = cars.observe()
-    x = scale_observation(obs)
+    curves = [empty_curve(CURVE_COLUMNS + stats.columns) for _ in members]
+    ep_ret, ep_shaped = np.zeros(n), np.zeros(n)
+    envs.reset(everyone)
+    obs = envs.observe()
+    x = encode(obs)
     # The policy at the current state, with its graph: used to sample a_t now and, with the same
     # parameters, for a_t's log-prob in the update (no update happens in between).
-    mean, std = _policy_head(params, x, dtype)
-    action = _sample(mean, std, noise, everyone)
+    out = _policy_out(params, x, dtype)
+    action = _sample(head, out, noise, everyone)
     phi_prev = torch.zeros(n, dtype=dtype)
     reported = 0
 
     while active.any():
         act_idx = np.flatnonzero(active)
-        clipped = _env_action(action.detach().numpy())
-        obs2, reward, term, trunc = cars.step(clipped, active)
-        x2 = scale_observation(obs2)
+        env_action = head.env_actions(action.numpy())
+        infos = None if envs.infos is None else list(envs.infos)
+        obs2, reward, term, trunc = envs.step(env_action, active)
+        infos2 = None if envs.infos is None else list(envs.infos)
+        x2 = encode(obs2)
         # Look-ahead: draw a' ~ pi(.|s') before the update; never at termination.
         pre = np.flatnonzero(active & ahead & ~term)
-        next_action = torch.zeros(n, dtype=dtype)
+        next_action = torch.zeros_like(action)
         if pre.size:
             with torch.no_grad():
-                next_action = _sample(*_policy_head(params, x2, dtype), noise, pre)
+                next_action = _sample(head, _policy_out(params, x2, dtype), noise, pre)
 
         alive = active & ~term
-        phi_s = _evaluate(state_groups, active, obs, None)
-        phi_next = _evaluate(state_groups, alive, obs2, None)
-        phi_sa = _evaluate(action_groups, active, obs, clipped.astype(np.float64))
-        phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, _env_action(next_action.numpy()).astype(np.float64))
-        xs = torch.from_numpy(np.stack([x, x2], axis=1)).to(dtype)  # (N, 2 rows: s, s', 2)
+        seen_action = env_action if head.kind == "categorical" else env_action.astype(np.float64)
+        seen_next = head.env_actions(next_action.numpy())
+        seen_next = seen_next if head.kind == "categorical" else seen_next.astype(np.float64)
+        phi_s = _evaluate(state_groups, active, obs, None, infos)
+        phi_next = _evaluate(state_groups, alive, obs2, None, infos2)
+        phi_sa = _evaluate(action_groups, active, obs, seen_action, infos)
+        phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, seen_next, infos2)
+        xs = torch.from_numpy(np.stack([x, x2], axis=1)).to(dtype)  # (N, 2 rows: s, s', width)
         values = params.forward("value", xs)[:, :, 0]
-        log_prob = _log_prob(mean, std, action)
+        logp = log_prob(head, out, action)
         t = lambda a: torch.from_numpy(np.asarray(a, np.float64)).to(dtype)  # noqa: E731
         args = (t(reward), gamma, t(term), t(phi_s), t(phi_next), t(phi_sa), t(phi_next_sa), phi_prev,
                 values[:, 0].detach(), values[:, 1].detach())
@@ -308,7 +360,7 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
             s_c, d_c, t_c = shaping.shaped_td.py_func(int(code), *args)
             shaped, delta, target = (torch.where(sel, s_c, shaped), torch.where(sel, d_c, delta),
                                      torch.where(sel, t_c, target))
-        per_agent = delta * values[:, 0] + target * log_prob
+        per_agent = delta * values[:, 0] + target * logp
         # A non-finite loss term marks the agent diverged; its update is never applied.
         bad = active & ~torch.isfinite(per_agent.detach()).numpy()
         for i in np.flatnonzero(bad):
@@ -322,38 +374,35 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
 
         ep_ret += np.where(active, reward, 0.0)
         ep_shaped += np.where(active, shaped.detach().numpy(), 0.0)
-        ep_max_pos = np.where(active, np.maximum(ep_max_pos, obs2[:, 0]), ep_max_pos)
-        ep_abs_a += np.where(active, np.abs(clipped), 0.0)
+        stats.step(obs2, env_action, active)
         ended = np.flatnonzero(active & (term | trunc))
         for i in ended:
             c = curves[i]
-            length = int(cars.elapsed[i])
-            c["env_return"].append(ep_ret[i])
-            c["shaped_return"].append(ep_shaped[i])
-            c["length"].append(length)
-            c["reached_goal"].append(bool(term[i]))
-            c["max_position"].append(float(ep_max_pos[i]))
-            c["mean_abs_action"].append(ep_abs_a[i] / length)
-            ep_ret[i] = ep_shaped[i] = ep_abs_a[i] = 0.0
-            ep_max_pos[i] = -np.inf
+            length = int(envs.elapsed[i])
+            for column, value in zip(c, (ep_ret[i], ep_shaped[i], length, bool(term[i]), *stats.end(i, length))):
+                c[column].append(value)
+            ep_ret[i] = ep_shaped[i] = 0.0
             done_episodes[i] += 1
             if done_episodes[i] >= episodes:
                 active[i] = False
             else:
-                cars.reset([i])
+                envs.reset([i])
         restarted = np.zeros(n, dtype=bool)
         restarted[ended] = active[ended]
-        obs = cars.observe()
-        x = scale_observation(obs)
+        obs = envs.observe()
+        x = encode(obs)
         post = active & (~ahead | restarted)
-        mean, std = _policy_head(params, x, dtype)  # after the update: a_{t+1} and its log-prob
-        fresh_action = _sample(mean, std, noise, np.flatnonzero(post))
-        action = torch.where(torch.from_numpy(post), fresh_action, next_action)
+        out = _policy_out(params, x, dtype)  # after the update: a_{t+1} and its log-prob
+        fresh_action = _sample(head, out, noise, np.flatnonzero(post))
+        mask = torch.from_numpy(post) if head.kind == "categorical" else torch.from_numpy(post)[:, None]
+        action = torch.where(mask, fresh_action, next_action)
         phi_prev = t(np.where(restarted, 0.0, phi_sa))
         if on_progress is not None and int(done_episodes.min()) > reported:
             reported = int(done_episodes.min())
             on_progress(reported)
 
+    if hasattr(envs, "close"):
+        envs.close()
     results = []
     for i, c in enumerate(curves):
         curve = curve_arrays(c)
@@ -362,86 +411,87 @@ def train_batch(env: MountainCarConfig, members: list[Member], episodes: int,
     return results
 
 
-def train(env: MountainCarConfig, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
+def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:
     """One run: the batched trainer with a batch of one."""
     return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress)[0]
 
 
-def train_reference(env: MountainCarConfig, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,
+def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,
                     episodes: int, on_step: Callable[[dict], None] | None = None) -> RunResult:
-    """The plain single-agent loop: gymnasium's env, ``nn.Module``s, ``torch.optim.Adam``. The oracle.
+    """The plain single-agent loop: the env's ``gymnasium.make``, ``nn.Module``s, ``torch.optim.Adam``. The oracle.
 
     Potentials are called one state at a time (never the vectorized path). ``on_step(step)`` gets
-    a dict per step: obs, info, action (the clipped one the env ran), reward, next_obs, next_info,
+    a dict per step: obs, info, action (the one the env ran), reward, next_obs, next_info,
     terminated, truncated, shaped_reward (r + F).
     """
     scheme = potentials.as_scheme(scheme, env.name)
     pot = scheme.potential
     dtype = DTYPES[algo.dtype]
-    policy, value = init_networks(seed, list(algo.hidden), algo.dtype)
+    encode, obs_width, head = _layout(env)
+    policy, value = init_networks(seed, list(algo.hidden), algo.dtype, obs_width, head.width)
     opt_pi = torch.optim.Adam(policy.parameters(), lr=algo.lr_actor)
     opt_v = torch.optim.Adam(value.parameters(), lr=algo.lr_critic)
-    gym_env = gym.make(mc.GYM_ID, max_episode_steps=env.max_episode_steps)
+    gym_env = registry.spec(env.name).make(env)
+    stats = registry.spec(env.name).episode_stats(1)
     noise = np.random.default_rng([seed, 1])
     code = shaping.scheme_id(scheme.name)
+
+    def seen(a):  # the action the env runs, as potentials see it
+        ran = head.env_actions(np.asarray(a)[None])[0]
+        return ran if head.kind == "categorical" else ran.astype(np.float64)
 
     def phi(kind, o, a, info):  # this scheme's potential of one state (0 if it uses the other kind)
         if pot is None or pot.kind != kind:
             return 0.0
-        if kind == "state":
-            return pot(o, info)
-        return pot(o, info, np.array([min(max(a, -1.0), 1.0)], dtype=np.float32))  # the action the env runs
+        return pot(o, info) if kind == "state" else pot(o, info, seen(a))
 
-    def sample(obs):
+    def x_of(o):
+        return torch.tensor(encode(np.asarray(o)[None])[0], dtype=dtype)
+
+    def draw(o):
+        u = noise.random() if head.kind == "categorical" else noise.standard_normal(head.n)
         with torch.no_grad():
-            head = policy(torch.tensor(scale_observation(obs), dtype=dtype))
-            std = nn.functional.softplus(head[1]) + SIGMA_FLOOR
-            return float(head[0] + std * float(noise.standard_normal()))
+            return sample(head, policy(x_of(o)), u)
 
-    curve = empty_curve(MOUNTAIN_CAR_COLUMNS)
+    curve = empty_curve(CURVE_COLUMNS + stats.columns)
     obs, info = gym_env.reset(seed=seed)
     for _ in range(episodes):
-        a = sample(obs)
-        phi_prev, ret, shaped_ret, max_pos, abs_a, t = 0.0, 0.0, 0.0, -np.inf, 0.0, 0
+        a = draw(obs)
+        phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
         while True:
-            clipped = np.float32(min(max(a, -1.0), 1.0))
-            obs2, r, term, trunc, info2 = gym_env.step(np.array([clipped], dtype=np.float32))
-            if env.action_cost != mc.GYM_ACTION_COST:
-                r = (100.0 if term else 0.0) - float(clipped) ** 2 * env.action_cost
+            ran = head.env_actions(a.numpy()[None])[0]
+            obs2, r, term, trunc, info2 = gym_env.step(head.for_env(ran))
             t += 1
-            a2 = sample(obs2) if code == shaping.AHEAD and not term else 0.0
+            a2 = draw(obs2) if code == shaping.AHEAD and not term else torch.zeros_like(a)
             phi_s, phi_sa = phi("state", obs, None, info), phi("action", obs, a, info)
             phi_next = 0.0 if term else phi("state", obs2, None, info2)
             phi_next_sa = 0.0 if term or code != shaping.AHEAD else phi("action", obs2, a2, info2)
-            x = torch.tensor(np.stack([scale_observation(obs), scale_observation(obs2)]), dtype=dtype)
+            x = torch.stack([x_of(obs), x_of(obs2)])
             v = value(x)[:, 0]
-            head = policy(x[0])
-            std = nn.functional.softplus(head[1]) + SIGMA_FLOOR
-            log_prob = _log_prob(head[0], std, torch.tensor(a, dtype=dtype))
+            logp = log_prob(head, policy(x[0]), a)
             shaped, delta, target = shaping.shaped_td.py_func(
-                code, r, algo.gamma, float(term), phi_s, phi_next, phi_sa, phi_next_sa, phi_prev,
+                code, float(r), algo.gamma, float(term), phi_s, phi_next, phi_sa, phi_next_sa, phi_prev,
                 v[0].detach(), v[1].detach())
             opt_pi.zero_grad()
             opt_v.zero_grad()
-            (-(delta * v[0]) - target * log_prob).backward()
+            (-(delta * v[0]) - target * logp).backward()
             opt_pi.step()
             opt_v.step()
             if on_step is not None:
-                on_step(dict(obs=obs, info=info, action=np.array([clipped], dtype=np.float32), reward=r,
-                             next_obs=obs2, next_info=info2, terminated=term, truncated=trunc,
-                             shaped_reward=float(shaped)))
+                on_step(dict(obs=obs, info=info, action=ran, reward=r, next_obs=obs2, next_info=info2,
+                             terminated=term, truncated=trunc, shaped_reward=float(shaped)))
             ret += r
             shaped_ret += float(shaped)
-            max_pos = max(max_pos, float(obs2[0]))
-            abs_a += abs(float(clipped))
+            stats.step(np.asarray(obs2)[None], ran[None], np.ones(1, dtype=bool))
             if term or trunc:
                 break
-            a = a2 if code == shaping.AHEAD else sample(obs2)
+            a = a2 if code == shaping.AHEAD else draw(obs2)
             phi_prev = phi_sa
             obs, info = obs2, info2
-        for k, val in zip(curve, (ret, shaped_ret, t, bool(term), max_pos, abs_a / t)):
+        for k, val in zip(curve, (ret, shaped_ret, t, bool(term), *stats.end(0, t))):
             curve[k].append(val)
         obs, info = gym_env.reset()
+    gym_env.close()
     out = curve_arrays(curve)
     return RunResult(curve=out, env_steps=int(out["length"].sum()))

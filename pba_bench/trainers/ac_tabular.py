@@ -1,4 +1,4 @@
-"""Tabular advantage actor-critic with PBRS / PBA (the paper's Algorithm AC-PBA) on puddle-jump.
+"""Tabular advantage actor-critic with PBRS / PBA (the paper's Algorithm AC-PBA) on any finite env.
 
 Softmax actor theta[obs, a] and table critic V[obs], both 0 at start. Per step:
 
@@ -11,28 +11,29 @@ Softmax actor theta[obs, a] and table critic V[obs], both 0 at start. Per step:
    critic would ascend its own TD error);
 5. other schemes: draw a_{t+1} after the update, as in the paper's box.
 
-Potentials are tabulated over true states (a potential may read the observation or the true cell
-in ``info``); the actor and critic see only the observation. Options from the authors' notebook:
+Compiled runs tabulate potentials over the env's true states (on the gridworld a potential may read
+the observation or the true cell in ``info``); the actor and critic see only the observation.
+Options from the authors' notebook:
 ``algo.actor_update=taken_action`` updates only theta[o_t, a_t] += lr_actor*target*(1 - pi(a_t|o_t));
 ``scheme.lookback_start=start_up`` takes phi(s_-1, a_-1) = phi(start, up) at an episode's first step
 (default 0); ``scheme.terminal_potential`` is phi(goal) for PBRS (default 0).
 
 Two implementations consume the same numpy Generator in the same order and use the same
-``math.exp``: ``train`` (compiled with numba, the one the CLI runs) and ``train_reference`` (a
-plain Python loop over the gymnasium env, the oracle). A test proves their curves identical.
+``math.exp``: the compiled loop (numba, over the env's ``tabular_model``: the gridworld and
+gymnasium's toy-text envs) and ``train_reference`` (a plain Python loop over the gymnasium env:
+the oracle, and the trainer of every other finite env). Tests prove their curves identical.
 """
 
 from __future__ import annotations
 
 from collections.abc import Callable
 
-import gymnasium as gym
 import numba
 import numpy as np
 
 from pba_bench import potentials, shaping
-from pba_bench.config import ACTOR_UPDATES, AcTabularConfig, PuddleJumpConfig
-from pba_bench.envs import puddle_jump as pj
+from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
+from pba_bench.envs import registry, tabular
 from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
@@ -61,21 +62,22 @@ def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, prob
 
 
 @numba.njit(cache=True)
-def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached,
-                  obs_of, p_jump, target, random_jump, goal_reward, max_steps, phi_s, phi_sa,
-                  scheme, gamma, lr_actor, lr_critic, actor_update, phi_first, phi_terminal):
+def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached, obs_of,
+                  next_state, cum, reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state,
+                  max_steps, phi_s, phi_sa, scheme, gamma, lr_actor, lr_critic, actor_update, first_action,
+                  phi_terminal):
     probs = np.empty(theta.shape[1])
     for ep in range(first, first + count):
-        s = pj.START_STATE
+        s = tabular.start(rng, start_cum, draw_start, start_state)
         o = obs_of[s]
         boltzmann_row(theta, o, 1.0, probs)
         a = sample_action(probs, rng.random())
-        phi_prev = phi_first
+        phi_prev = phi_sa[s, first_action] if first_action >= 0 else 0.0
         ret = 0.0
         shaped_ret = 0.0
         t = 0
         while True:
-            s2, r, terminated = pj.transition(s, a, rng, p_jump, target, random_jump, goal_reward)
+            s2, r, terminated = tabular.step(s, a, rng, next_state, cum, reward, terminal, n_outcomes, draws)
             t += 1
             truncated = (not terminated) and t >= max_steps
             o2 = obs_of[s2]
@@ -103,89 +105,105 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
         reached[ep] = terminated
 
 
-def _options(env: PuddleJumpConfig, scheme: potentials.Scheme, algo: AcTabularConfig) -> dict:
-    """The arrays and codes both loops take, from the configs (one place, so they cannot differ)."""
-    layout = pj.Layout.of(env)
-    target, random_jump = layout.tables()
-    phi_s, phi_sa = pj.potential_tables(scheme.potential, layout.alias, layout.aliased_cell)
-    phi_first = float(phi_sa[pj.START_STATE, pj.UP]) if scheme.lookback_start == "start_up" else 0.0
-    return dict(layout=layout, obs_of=layout.obs_of_state(), target=target, random_jump=random_jump,
-                phi_s=phi_s, phi_sa=phi_sa, code=shaping.scheme_id(scheme.name),
-                actor_update=ACTOR_UPDATES.index(algo.actor_update), phi_first=phi_first,
-                phi_terminal=scheme.terminal_potential)
+def _first_action(env, scheme: potentials.Scheme) -> int:
+    """The action a of phi(s_0, a) that stands for phi(s_-1, a_-1) at a first step, or -1 (zero)."""
+    return registry.spec(env.name).first_advice_action if scheme.lookback_start == "start_up" else -1
 
 
-def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
+def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:
-    """Train tabular AC-PBA (compiled) for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
+    """Train tabular AC-PBA for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
 
+    Compiled when the env has a tabular model (its spec's ``tabular_model``: the gridworld and
+    gymnasium's toy-text envs), the plain loop (``train_reference``) otherwise.
     ``scheme``: a ``potentials.Scheme``, or a scheme name (then with the paper's potential).
     """
     scheme = potentials.as_scheme(scheme, env.name)
-    opt = _options(env, scheme, algo)
+    env_spec = registry.spec(env.name)
+    model = env_spec.tabular_model(env) if env_spec.tabular_model else None
+    if model is None:
+        return train_reference(env, scheme, algo, seed, episodes, on_progress=on_progress)
+    phi_s, phi_sa = registry.potential_tables(env, scheme.potential, model)
     rng = np.random.default_rng(seed)
-    theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
-    V = np.zeros(pj.N_STATES)
+    theta = np.zeros((model.n_obs, model.n_actions))
+    V = np.zeros(model.n_obs)
     curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
+    m = model
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
-                      curve["length"], curve["reached_goal"], opt["obs_of"], env.p_jump, opt["target"],
-                      opt["random_jump"], opt["layout"].goal_reward, env.max_episode_steps, opt["phi_s"],
-                      opt["phi_sa"], opt["code"], algo.gamma, algo.lr_actor, algo.lr_critic, opt["actor_update"],
-                      opt["phi_first"], opt["phi_terminal"])
+                      curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
+                      m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, registry.time_limit(env), phi_s,
+                      phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
+                      ACTOR_UPDATES.index(algo.actor_update), _first_action(env, scheme), scheme.terminal_potential)
         if on_progress is not None:
             on_progress(first + count)
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
 
 
-def train_reference(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int,
-                    episodes: int, on_step: Callable[..., None] | None = None) -> RunResult:
-    """The same algorithm as a plain Python loop over ``gymnasium.make("pba_bench/PuddleJump-v0")``.
+def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
+                    on_step: Callable[..., None] | None = None,
+                    on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """The same algorithm as a plain Python loop over the env's ``gymnasium.make`` (its spec's ``make``).
 
-    The correctness oracle for ``train``: same Generator (shared with the env), same draws in the
-    same order, same arithmetic. ``on_step(step)`` gets a dict per step: obs, info, action, reward,
-    next_obs, next_info, terminated, truncated and shaped_reward (r + F), to compare with wrappers.
+    The correctness oracle for the compiled loop, and the trainer of finite envs without a tabular
+    model. One Generator per run, ``reset(seed=seed)``'s ``np_random``, drawn by env and agent
+    alike in step order (so the compiled loop, fed ``default_rng(seed)``, makes the same draws).
+    Potentials are called at every step with the step's observation and info. ``on_step(step)``
+    gets a dict per step: obs, info, action, reward, next_obs, next_info, terminated, truncated
+    and shaped_reward (r + F), to compare with wrappers.
     """
     scheme = potentials.as_scheme(scheme, env.name)
-    opt = _options(env, scheme, algo)
-    rng = np.random.default_rng(seed)
-    gym_env = gym.make("pba_bench/PuddleJump-v0", p_jump=env.p_jump, max_episode_steps=env.max_episode_steps,
-                       **opt["layout"].env_kwargs())
-    gym_env.unwrapped.np_random = rng
-    theta = np.zeros((pj.N_STATES, pj.N_ACTIONS))
-    V = np.zeros(pj.N_STATES)
-    probs = np.empty(pj.N_ACTIONS)
-    phi_s, phi_sa, code = opt["phi_s"], opt["phi_sa"], opt["code"]
-    gamma = algo.gamma
+    pot = scheme.potential
+    gym_env = registry.spec(env.name).make(env)
+    n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
+    theta = np.zeros((n_obs, n_actions))
+    V = np.zeros(n_obs)
+    probs = np.empty(n_actions)
+    code, gamma = shaping.scheme_id(scheme.name), algo.gamma
+    first_action = _first_action(env, scheme)
+    actor_update = ACTOR_UPDATES.index(algo.actor_update)
     boltzmann = boltzmann_row.py_func
     sample = sample_action.py_func
     update = actor_critic_update.py_func
     rule = shaping.shaped_td.py_func
+
+    def phi(kind, o, info, a=None):  # this scheme's potential (0 if it uses the other kind)
+        if pot is None or pot.kind != kind:
+            return 0.0
+        return pot(o, info, a)
+
     curve = zero_curve(episodes)
+    o, info = gym_env.reset(seed=seed)
+    rng = gym_env.unwrapped.np_random
+    tenth = max(1, episodes // 10)
     for ep in range(episodes):
-        o, info = gym_env.reset()
-        s = pj.state_index(*info["state"])
+        if ep:
+            o, info = gym_env.reset()
         boltzmann(theta, o, 1.0, probs)
         a = sample(probs, rng.random())
-        phi_prev, ret, shaped_ret, t = opt["phi_first"], 0.0, 0.0, 0
+        phi_prev = phi("action", o, info, first_action) if first_action >= 0 else 0.0
+        ret, shaped_ret, t = 0.0, 0.0, 0
         while True:
             info_s = info
             o2, r, terminated, truncated, info = gym_env.step(a)
-            s2 = pj.state_index(*info["state"])
             t += 1
             a2 = 0
             if code == shaping.AHEAD and not terminated:
                 boltzmann(theta, o2, 1.0, probs)
                 a2 = sample(probs, rng.random())
-            shaped, delta, tgt = rule(code, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a],
-                                      phi_sa[s2, a2], phi_prev, V[o], V[o2], opt["phi_terminal"])
+            phi_sa = phi("action", o, info_s, a)
+            # Potentials are never evaluated at a terminal state (shaped_td takes them as 0 there).
+            phi_next = 0.0 if terminated else phi("state", o2, info)
+            phi_next_sa = 0.0 if terminated or code != shaping.AHEAD else phi("action", o2, info, a2)
+            shaped, delta, tgt = rule(code, float(r), gamma, terminated, phi("state", o, info_s), phi_next, phi_sa,
+                                      phi_next_sa, phi_prev, V[o], V[o2], scheme.terminal_potential)
             if on_step is not None:
                 on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
                              terminated=terminated, truncated=truncated, shaped_reward=shaped))
             boltzmann(theta, o, 1.0, probs)
-            update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, opt["actor_update"])
+            update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, actor_update)
             ret += r
             shaped_ret += shaped
             if terminated or truncated:
@@ -193,10 +211,13 @@ def train_reference(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo
             if code != shaping.AHEAD:
                 boltzmann(theta, o2, 1.0, probs)
                 a2 = sample(probs, rng.random())
-            phi_prev = phi_sa[s, a]
-            s, o, a = s2, o2, a2
+            phi_prev = phi_sa
+            o, a = o2, a2
         curve["env_return"][ep] = ret
         curve["shaped_return"][ep] = shaped_ret
         curve["length"][ep] = t
         curve["reached_goal"][ep] = terminated
+        if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
+            on_progress(ep + 1)
+    gym_env.close()
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})

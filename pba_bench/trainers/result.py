@@ -6,15 +6,16 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from pba_bench.envs import registry
 
-# curve.csv columns after ``episode``: every env's, then mountain car's motion diagnostics.
+# curve.csv columns after ``episode``: every env's, then the env's own (its spec's episode_stats).
+# reached_goal: the episode ended by termination (not by the time limit).
 CURVE_COLUMNS = ("env_return", "shaped_return", "length", "reached_goal")
-MOUNTAIN_CAR_COLUMNS = CURVE_COLUMNS + ("max_position", "mean_abs_action")
 
 
 def columns_for(env_name: str) -> tuple[str, ...]:
     """The curve columns (after ``episode``) that every trainer writes for an env."""
-    return MOUNTAIN_CAR_COLUMNS if env_name == "mountain_car" else CURVE_COLUMNS
+    return CURVE_COLUMNS + registry.spec(env_name).episode_stats.columns
 
 
 _DTYPES = {"reached_goal": np.bool_, "length": np.int64}  # every other column is float64

@@ -17,23 +17,23 @@ import numpy as np
 
 from pba_bench import potentials
 from pba_bench.config import SB3_CLASSES, Sb3Config
-from pba_bench.envs import mountain_car as mc
-from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers.result import CURVE_COLUMNS, MOUNTAIN_CAR_COLUMNS, RunResult, curve_arrays, empty_curve
+from pba_bench.envs import registry
+from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
 
 class EpisodeRecorder(gym.Wrapper):
-    """Outermost wrapper: one curve row per finished episode (env return from ``info["env_reward"]``)."""
+    """Outermost wrapper: one curve row per finished episode (env return from ``info["env_reward"]``),
+    with the env's own columns from its ``episode_stats``."""
 
-    def __init__(self, env: gym.Env, mountain_car: bool):
+    def __init__(self, env: gym.Env, stats_class: type):
         super().__init__(env)
-        self.mountain_car = mountain_car
-        self.curve = empty_curve(MOUNTAIN_CAR_COLUMNS if mountain_car else CURVE_COLUMNS)
+        self.stats = stats_class(1)
+        self.curve = empty_curve(CURVE_COLUMNS + stats_class.columns)
         self._ep = None
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self._ep = {"ret": 0.0, "shaped": 0.0, "t": 0, "max_pos": -np.inf, "abs_a": 0.0}
+        self._ep = {"ret": 0.0, "shaped": 0.0, "t": 0}
         return obs, info
 
     def step(self, action):
@@ -42,18 +42,11 @@ class EpisodeRecorder(gym.Wrapper):
         ep["ret"] += info.get("env_reward", reward)
         ep["shaped"] += reward
         ep["t"] += 1
-        if self.mountain_car:
-            ep["max_pos"] = max(ep["max_pos"], float(obs[0]))
-            ep["abs_a"] += abs(float(np.asarray(action).reshape(-1)[0]))
+        self.stats.step(np.asarray(obs)[None], np.asarray(action)[None], np.ones(1, dtype=bool))
         if terminated or truncated:
-            c = self.curve
-            c["env_return"].append(ep["ret"])
-            c["shaped_return"].append(ep["shaped"])
-            c["length"].append(ep["t"])
-            c["reached_goal"].append(bool(terminated))
-            if self.mountain_car:
-                c["max_position"].append(ep["max_pos"])
-                c["mean_abs_action"].append(ep["abs_a"] / ep["t"])
+            row = (ep["ret"], ep["shaped"], ep["t"], bool(terminated), *self.stats.end(0, ep["t"]))
+            for column, value in zip(self.curve, row):
+                self.curve[column].append(value)
         return obs, reward, terminated, truncated, info
 
     @property
@@ -62,19 +55,16 @@ class EpisodeRecorder(gym.Wrapper):
 
 
 def make_env(env_cfg, scheme: potentials.Scheme, gamma: float) -> EpisodeRecorder:
-    """The Gymnasium env of ``env_cfg``, shaped by ``scheme`` (none | pbrs | back), recorded."""
-    if env_cfg.name == "puddle_jump":
-        env = gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, max_episode_steps=env_cfg.max_episode_steps,
-                       **pj.Layout.of(env_cfg).env_kwargs())
-    else:
-        env = gym.make(mc.GYM_ID, max_episode_steps=env_cfg.max_episode_steps)
+    """The Gymnasium env of ``env_cfg`` (its spec's ``make``), shaped by ``scheme`` (none | pbrs | back), recorded."""
+    env_spec = registry.spec(env_cfg.name)
+    env = env_spec.make(env_cfg)
     if scheme.name == "pbrs":
         env = PotentialShaping(env, scheme.potential, gamma)
     elif scheme.name == "back":
         env = LookBackAdvice(env, scheme.potential, gamma)
     elif scheme.name != "none":
         raise ValueError(f"scheme={scheme.name}: Stable-Baselines3 runs take none, pbrs or back")
-    return EpisodeRecorder(env, mountain_car=env_cfg.name == "mountain_car")
+    return EpisodeRecorder(env, env_spec.episode_stats)
 
 
 def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, episodes: int,
@@ -109,7 +99,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
         model = cls(algo.policy, recorder, gamma=algo.gamma, seed=seed, device="cpu", **dict(algo.hyperparams))
-        model.learn(total_timesteps=episodes * env.max_episode_steps + 1, callback=StopAfterEpisodes())
+        model.learn(total_timesteps=episodes * recorder.spec.max_episode_steps + 1, callback=StopAfterEpisodes())
     finally:
         torch.set_num_threads(threads)
     curve = curve_arrays(recorder.curve)

@@ -1,12 +1,14 @@
-"""Tabular soft Q-learning with PBRS on puddle-jump observations (paper Sec. IV, eqs. 6-11).
+"""Tabular soft Q-learning with PBRS on the observations of any finite env (paper Sec. IV, eqs. 6-11).
 
 V(o) = alpha * log sum_a exp(Q(o,a)/alpha); Boltzmann policy pi(a|o) = exp((Q(o,a) - V(o))/alpha);
 update Q(o,a) += lr * (r + F + gamma*V(o') - Q(o,a)) with V(terminal) := 0 and F from
 ``shaping.shaped_td`` (``none`` or ``pbrs``). ``q_init=potential`` starts from Q0 + phi(s), the
 agent Prop. 2 says learns exactly like the PBRS agent started from Q0.
 
-Per step: draw a ~ pi(.|o) from the current table, execute it, update. Compiled with numba; it
-shares the gridworld's ``transition`` and the tabular policy helpers with the actor-critic.
+Per step: draw a ~ pi(.|o) from the current table, execute it, update. Compiled with numba over
+the env's tabular model (``pba_bench.envs.tabular``), sharing the policy helpers with the
+actor-critic; ``train_reference`` is the plain loop over the gymnasium env (the oracle, and the
+trainer of finite envs without a model).
 """
 
 from __future__ import annotations
@@ -18,8 +20,8 @@ import numba
 import numpy as np
 
 from pba_bench import potentials, shaping
-from pba_bench.config import PuddleJumpConfig, SoftQConfig
-from pba_bench.envs import puddle_jump as pj
+from pba_bench.config import SoftQConfig
+from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
@@ -28,14 +30,14 @@ CHUNKS = 100
 
 
 @numba.njit(cache=True)
-def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reached, obs_of, p_jump,
-                  target, random_jump, goal_reward, max_steps, phi_s, terminal_potential, scheme, gamma, alpha, lr,
-                  trace_o, trace_a, trace_dq, trace_start):
+def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reached, obs_of, next_state, cum,
+                  reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state, max_steps, phi_s,
+                  terminal_potential, scheme, gamma, alpha, lr, trace_o, trace_a, trace_dq, trace_start):
     probs = np.empty(Q.shape[1])
     spare = np.empty(Q.shape[1])
     k = trace_start
     for ep in range(first, first + count):
-        s = pj.START_STATE
+        s = tabular.start(rng, start_cum, draw_start, start_state)
         ret = 0.0
         shaped_ret = 0.0
         t = 0
@@ -43,7 +45,7 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
             o = obs_of[s]
             boltzmann_row(Q, o, alpha, probs)
             a = sample_action(probs, rng.random())
-            s2, r, terminated = pj.transition(s, a, rng, p_jump, target, random_jump, goal_reward)
+            s2, r, terminated = tabular.step(s, a, rng, next_state, cum, reward, terminal, n_outcomes, draws)
             t += 1
             # V(terminal) := 0 always; phi(terminal) is ``terminal_potential`` (0 by convention;
             # the Prop. 2 experiment sets it non-zero to show why the convention is needed).
@@ -69,52 +71,62 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
     return k
 
 
-def _state_potential(scheme: potentials.Scheme) -> potentials.Potential:
-    """The PBRS potential of ``scheme``; for ``none`` (q_init=potential), the paper's when it has none."""
-    return scheme.potential or potentials.for_scheme("pbrs", "puddle_jump")
+def _state_potential(scheme: potentials.Scheme, env) -> potentials.Potential:
+    """The PBRS potential of ``scheme``; for ``none`` (q_init=potential), the env's built-in one."""
+    if scheme.potential is not None:
+        return scheme.potential
+    if env.state_potential is None:
+        raise ConfigError(f"scheme.state_potential=None is not allowed: algo.q_init=potential needs a state "
+                          f"potential and env={env.name} has none built in")
+    return potentials.resolve(env.state_potential, "state", key="env.state_potential")
 
 
-def observation_potential(env: PuddleJumpConfig, scheme: potentials.Scheme) -> np.ndarray:
-    """phi_PBRS per observation, for Q0 + phi (aliased states must share their potential)."""
-    layout = pj.Layout.of(env)
-    phi_s, _ = pj.potential_tables(_state_potential(scheme), layout.alias, layout.aliased_cell)
-    obs_of = layout.obs_of_state()
-    phi_obs = np.zeros(pj.N_STATES)
-    phi_obs[obs_of] = phi_s
-    if not np.array_equal(phi_obs[obs_of], phi_s):
-        raise ConfigError(f"scheme.potential={_state_potential(scheme).path} differs between the aliased states: "
+def observation_potential(env, scheme: potentials.Scheme) -> np.ndarray:
+    """phi_PBRS per observation, for Q0 + phi (states sharing an observation must share their potential)."""
+    model = registry.spec(env.name).tabular_model(env)
+    phi_s, _ = registry.potential_tables(env, _state_potential(scheme, env), model)
+    phi_obs = np.zeros(model.n_obs)
+    phi_obs[model.obs_of] = phi_s
+    if not np.array_equal(phi_obs[model.obs_of], phi_s):
+        raise ConfigError(f"scheme.potential={_state_potential(scheme, env).path} differs between the aliased states: "
                           "Q0 + phi(obs) (algo.q_init=potential) needs one value per observation")
     return phi_obs
 
 
-def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
+def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
           record: bool = False) -> RunResult:
     """Train tabular soft Q-learning. ``record`` keeps every update (obs, action, lr*delta) in ``params``.
 
+    Compiled when the env has a tabular model, the plain loop (``train_reference``) otherwise.
     ``scheme``: ``pbrs`` shapes with its potential; ``none`` does not shape (its potential, if
-    given, is the phi of algo.q_init=potential; else the paper's).
+    given, is the phi of algo.q_init=potential; else the env's built-in one).
     """
     scheme = potentials.as_scheme(scheme, env.name)
+    env_spec = registry.spec(env.name)
+    model = env_spec.tabular_model(env) if env_spec.tabular_model else None
+    if model is None:
+        if record:
+            raise ConfigError(f"env={env.name}: recording soft-Q updates needs a compiled tabular model")
+        return train_reference(env, scheme, algo, seed, episodes, on_progress, terminal_potential)
     rng = np.random.default_rng(seed)
-    layout = pj.Layout.of(env)
-    target, random_jump = layout.tables()
-    phi_s, _ = pj.potential_tables(scheme.potential if scheme.name == "pbrs" else None, layout.alias,
-                                   layout.aliased_cell)
-    Q = np.zeros((pj.N_STATES, pj.N_ACTIONS))
+    phi_s, _ = registry.potential_tables(env, scheme.potential if scheme.name == "pbrs" else None, model)
+    Q = np.zeros((model.n_obs, model.n_actions))
     if algo.q_init == "potential":
         Q += observation_potential(env, scheme)[:, None]
-    size = episodes * env.max_episode_steps if record else 0
+    steps = registry.time_limit(env)
+    size = episodes * steps if record else 0
     trace_o, trace_a = np.zeros(size, np.int64), np.zeros(size, np.int64)
     trace_dq = np.zeros(size)
     curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     k = 0
+    m = model
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
-                          curve["reached_goal"], layout.obs_of_state(), env.p_jump, target, random_jump,
-                          layout.goal_reward, env.max_episode_steps,
+                          curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
+                          m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps,
                           phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
                           trace_o, trace_a, trace_dq, k)
         if on_progress is not None:
@@ -125,7 +137,56 @@ def train(env: PuddleJumpConfig, scheme: potentials.Scheme | str, algo: SoftQCon
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params)
 
 
-def equivalence(env: PuddleJumpConfig, algo: SoftQConfig, seed: int, episodes: int,
+def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
+                    on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0) -> RunResult:
+    """Soft Q-learning as a plain loop over the env's ``gymnasium.make``: the oracle for the compiled
+    loop and the trainer of finite envs without a tabular model. One Generator per run
+    (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
+    scheme = potentials.as_scheme(scheme, env.name)
+    pot = scheme.potential if scheme.name == "pbrs" else None
+    gym_env = registry.spec(env.name).make(env)
+    n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
+    Q = np.zeros((n_obs, n_actions))
+    o, info = gym_env.reset(seed=seed)
+    rng = gym_env.unwrapped.np_random
+    if algo.q_init == "potential":
+        init = _state_potential(scheme, env)
+        Q += np.array([init(obs, {}) for obs in range(n_obs)])[:, None]  # phi per observation (info unknown)
+    probs, spare = np.empty(n_actions), np.empty(n_actions)
+    boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
+    code = shaping.scheme_id(scheme.name)
+    curve = zero_curve(episodes)
+    tenth = max(1, episodes // 10)
+    for ep in range(episodes):
+        if ep:
+            o, info = gym_env.reset()
+        ret, shaped_ret, t = 0.0, 0.0, 0
+        phi = pot(o, info) if pot is not None else 0.0
+        while True:
+            boltzmann(Q, o, algo.alpha, probs)
+            a = sample(probs, rng.random())
+            o2, r, terminated, truncated, info = gym_env.step(a)
+            t += 1
+            v_next = 0.0 if terminated else boltzmann(Q, o2, algo.alpha, spare)
+            phi_next = terminal_potential if terminated else (pot(o2, info) if pot is not None else 0.0)
+            shaped, delta, _ = rule(code, float(r), algo.gamma, False, phi, phi_next, 0.0, 0.0, 0.0, Q[o, a], v_next)
+            Q[o, a] += algo.lr * delta
+            ret += r
+            shaped_ret += shaped
+            if terminated or truncated:
+                break
+            o, phi = o2, phi_next
+        curve["env_return"][ep] = ret
+        curve["shaped_return"][ep] = shaped_ret
+        curve["length"][ep] = t
+        curve["reached_goal"][ep] = terminated
+        if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
+            on_progress(ep + 1)
+    gym_env.close()
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q})
+
+
+def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
                 terminal_potential: float = 0.0, scheme: potentials.Scheme | str = "pbrs") -> dict:
     """Prop. 2 as an experiment: PBRS from Q0 vs no shaping from Q0 + phi, same seed (same stream).
 
@@ -143,7 +204,7 @@ def equivalence(env: PuddleJumpConfig, algo: SoftQConfig, seed: int, episodes: i
     same = (a["trace_obs"][:n] == b["trace_obs"][:n]) & (a["trace_action"][:n] == b["trace_action"][:n])
     agree = bool(same.all()) and len(a["trace_obs"]) == len(b["trace_obs"])
     common = n if same.all() else int(np.argmin(same))
-    entry = a["trace_obs"][:common] * pj.N_ACTIONS + a["trace_action"][:common]
+    entry = a["trace_obs"][:common] * a["Q"].shape[1] + a["trace_action"][:common]
     diff = a["trace_dq"][:common] - b["trace_dq"][:common]
     # Running per-entry sums of the update differences = (Delta Q_k - Delta Q'_k) at the entry touched.
     order = np.argsort(entry, kind="stable")

@@ -1,0 +1,1 @@
+"""Examples of a user's own code: an env registered on import, and potentials for gymnasium's CartPole."""
