@@ -90,7 +90,7 @@ def task(cfg: DictConfig) -> dict | list[dict]:
         with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
                   file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
             summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
-    print(f"{_progress_name(cfg)}: {runner.one_line(summary)}", flush=True)
+    print(f"{_progress_name(cfg)}: {runner.one_line(summary, cfg.env.name)}", flush=True)
     if hc.mode == RunMode.RUN:
         print(f"  run directory: {run_dir}", flush=True)
     return summary
@@ -126,7 +126,7 @@ def _run_packed(spec_path: str) -> list[dict]:
 
     def announce(i: int, summary: dict) -> None:
         m = spec.members[i]
-        print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary)}", flush=True)
+        print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary, m.config.env.name)}", flush=True)
 
     return runner.run_batch(members, announce)
 

@@ -179,8 +179,16 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
                   float(scheme_cfg.get("terminal_potential", 0.0)))
 
 
-def as_scheme(scheme: Scheme | str, env_name: str) -> Scheme:
-    """A ``Scheme``; a bare name gets the paper's potential for ``env_name`` (handy in tests)."""
+def as_scheme(scheme: Scheme | str, env) -> Scheme:
+    """A ``Scheme``; a bare name gets the env config's built-in potential of its kind
+    (``env.state_potential`` / ``env.action_potential``; handy in tests). ``ConfigError`` if it has none."""
     if isinstance(scheme, Scheme):
         return scheme
-    return Scheme(scheme, for_scheme(scheme, env_name))
+    if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
+        return Scheme(scheme)
+    kind = "state" if scheme in STATE_SCHEMES else "action"
+    path = getattr(env, f"{kind}_potential", None)
+    if not path:
+        raise ConfigError(f"scheme={scheme} needs {'a state' if kind == 'state' else 'an action'} potential and "
+                          f"env={env.name} has none built in: pass a potentials.Scheme")
+    return Scheme(scheme, resolve(path, kind, key=f"env.{kind}_potential"))

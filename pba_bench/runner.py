@@ -129,8 +129,9 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     return summaries
 
 
-def one_line(summary: dict) -> str:
-    """A short human summary of a run (a few lines for the experiments)."""
+def one_line(summary: dict, env_name: str | None = None) -> str:
+    """A short human summary of a run (a few lines for the experiments); ``env_name`` says whether the
+    share of episodes ended by termination reads as success (the paper's envs) or not."""
     task = summary.get("task", "train")
     if task == "soft_q_equivalence":
         return (f"max |dQ - dQ'| = {summary['max_abs_delta_q_gap']:.3g} over {summary['steps_compared']} updates "
@@ -146,9 +147,10 @@ def one_line(summary: dict) -> str:
                 f"  expected visits {summary['expected_visits']}\n"
                 f"  expected episode length = {summary['expected_episode_length']:.6f}")
     conv = summary["episodes_to_converge"]
+    ended = "success" if env_name is None or registry.spec(env_name).termination_is_success else "terminated"
     converged = ("at episode " + str(conv) if conv else "no") if summary["converged"] is not None else "n/a (no threshold)"
     status = "" if summary["status"] == "ok" else f"[{summary['status'].upper()}] "
     return status + (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
-            f"success(last 50)={summary['success_rate_last_50']:.0%}  "
+            f"{ended}(last 50)={summary['success_rate_last_50']:.0%}  "
             f"converged={converged}  "
             f"{summary['env_steps']} steps in {summary['timing']['wall_s']:.2f}s")

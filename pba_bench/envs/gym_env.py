@@ -166,4 +166,4 @@ def _spaces(key: str):
 
 
 SPEC = EnvSpec(name="gym", schema=GymConfig, make=make, convergence=convergence, validate=validate,
-               tabular_model=tabular_model)
+               tabular_model=tabular_model, termination_is_success=False)

@@ -59,7 +59,10 @@ class EnvSpec:
       a reset observation);
     - ``exact_analysis(env_cfg) -> dict``: ``experiment=exact``;
     - ``first_advice_action``: the action a whose phi(s_0, a) ``scheme.lookback_start=start_up``
-      takes for phi(s_-1, a_-1) (the gridworld's up); None: the option is not offered.
+      takes for phi(s_-1, a_-1) (the gridworld's up); None: the option is not offered;
+    - ``termination_is_success``: an episode ends by termination only at the goal (the paper's
+      envs), so ``reached_goal`` (terminated) reads as success; False: it may be failure
+      (CartPole's pole falls, FrozenLake's holes).
     """
 
     name: str
@@ -75,3 +78,4 @@ class EnvSpec:
     probe: Callable[[Any, Any], None] | None = None
     exact_analysis: Callable[[Any], dict] | None = None
     first_advice_action: int | None = None
+    termination_is_success: bool = True

@@ -16,7 +16,7 @@ from pba_bench.report.collect import collect, group_keys
 
 __all__ = ["NoRunsError", "report"]
 
-TITLE_KEYS = ("algo.name", "env.p_jump", "env.alias", "env.action_cost", "episodes")
+TITLE_KEYS = ("env.id", "algo.name", "env.p_jump", "env.alias", "env.action_cost", "episodes")
 
 
 def _title(env: str, runs: pd.DataFrame, keys: list[str]) -> str:

@@ -300,7 +300,7 @@ def train_batch(env, members: list[Member], episodes: int,
     lr = torch.where(params.is_policy, lr_actor[params.agent_of], lr_critic[params.agent_of])
     adam = MaskedAdam(params, lr)
     gamma = torch.tensor([m.algo.gamma for m in members], dtype=dtype)
-    schemes = [potentials.as_scheme(m.scheme, env.name) for m in members]
+    schemes = [potentials.as_scheme(m.scheme, env) for m in members]
     codes = np.array([shaping.scheme_id(sc.name) for sc in schemes])
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
@@ -425,7 +425,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
     a dict per step: obs, info, action (the one the env ran), reward, next_obs, next_info,
     terminated, truncated, shaped_reward (r + F).
     """
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     pot = scheme.potential
     dtype = DTYPES[algo.dtype]
     encode, obs_width, head = _layout(env)

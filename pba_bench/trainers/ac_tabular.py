@@ -118,7 +118,7 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     gymnasium's toy-text envs), the plain loop (``train_reference``) otherwise.
     ``scheme``: a ``potentials.Scheme``, or a scheme name (then with the paper's potential).
     """
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     env_spec = registry.spec(env.name)
     model = env_spec.tabular_model(env) if env_spec.tabular_model else None
     if model is None:
@@ -154,7 +154,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
     gets a dict per step: obs, info, action, reward, next_obs, next_info, terminated, truncated
     and shaped_reward (r + F), to compare with wrappers.
     """
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     pot = scheme.potential
     gym_env = registry.spec(env.name).make(env)
     n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n

@@ -78,7 +78,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     recorder = make_env(env, scheme, algo.gamma)
     tenth = max(1, episodes // 10)
 

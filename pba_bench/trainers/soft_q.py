@@ -102,7 +102,7 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     ``scheme``: ``pbrs`` shapes with its potential; ``none`` does not shape (its potential, if
     given, is the phi of algo.q_init=potential; else the env's built-in one).
     """
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     env_spec = registry.spec(env.name)
     model = env_spec.tabular_model(env) if env_spec.tabular_model else None
     if model is None:
@@ -142,7 +142,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
     """Soft Q-learning as a plain loop over the env's ``gymnasium.make``: the oracle for the compiled
     loop and the trainer of finite envs without a tabular model. One Generator per run
     (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
-    scheme = potentials.as_scheme(scheme, env.name)
+    scheme = potentials.as_scheme(scheme, env)
     pot = scheme.potential if scheme.name == "pbrs" else None
     gym_env = registry.spec(env.name).make(env)
     n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
@@ -194,7 +194,7 @@ def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
     both agents took the same actions), the largest |Q' - Q - phi| at the end, whether the action
     sequences agree, and the number of updates and terminal transitions compared.
     """
-    pbrs = potentials.as_scheme(scheme, env.name)
+    pbrs = potentials.as_scheme(scheme, env)
     zero, init = replace(algo, q_init="zero"), replace(algo, q_init="potential")
     shaped = train(env, pbrs, zero, seed, episodes, terminal_potential=terminal_potential, record=True)
     unshaped = potentials.Scheme("none", pbrs.potential)  # its potential only initialises Q0 + phi
