@@ -188,25 +188,7 @@ class Layout:
                 "goal_reward": self.goal_reward}
 
 
-@dataclass(frozen=True)
-class PuddleJumpModel:
-    """Exact model: ``P[s, a, s']``, expected reward ``R[s, a]``, observation of each state.
-
-    The goal is absorbing in ``P`` with zero reward, and is listed in ``terminal``.
-    """
-
-    P: np.ndarray
-    R: np.ndarray
-    obs_of_state: np.ndarray
-    start: int
-    terminal: tuple[int, ...]
-
-    @property
-    def n_obs(self) -> int:
-        return N_STATES
-
-
-def exact_model(p_jump: float, alias: bool = True, layout: Layout | None = None) -> PuddleJumpModel:
+def exact_model(p_jump: float, alias: bool = True, layout: Layout | None = None) -> tabular.ExactModel:
     """The puddle-jump MDP as arrays, built from the same tables as ``PuddleJumpEnv.step``.
 
     ``layout`` gives the other options (default ``Layout()``); ``alias`` overrides its alias flag.
@@ -227,7 +209,7 @@ def exact_model(p_jump: float, alias: bool = True, layout: Layout | None = None)
     P[GOAL_STATE, :, GOAL_STATE] = 1.0
     R = STEP_REWARD + (layout.goal_reward - STEP_REWARD) * P[:, :, GOAL_STATE]
     R[GOAL_STATE] = 0.0
-    return PuddleJumpModel(P, R, layout.obs_of_state(), START_STATE, (GOAL_STATE,))
+    return tabular.ExactModel(P, R, layout.obs_of_state(), START_STATE, (GOAL_STATE,))
 
 
 class PuddleJumpEnv(gym.Env):
@@ -252,7 +234,7 @@ class PuddleJumpEnv(gym.Env):
         self._target, self._random_jump = self.layout.tables()
         self._state = START_STATE
 
-    def model(self) -> PuddleJumpModel:
+    def model(self) -> tabular.ExactModel:
         """This env's exact model (see ``exact_model``)."""
         return exact_model(self.p_jump, self.alias, self.layout)
 

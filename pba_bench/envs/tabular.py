@@ -124,7 +124,8 @@ def toy_text_model(env) -> OutcomeModel | None:
 
 @dataclass(frozen=True)
 class ExactModel:
-    """What ``pba_bench.exact`` takes: ``P[s, a, s']``, ``R[s, a]``, observations, start, terminal states."""
+    """What ``pba_bench.exact`` takes: ``P[s, a, s']``, expected reward ``R[s, a]``, the observation
+    of each state, the start state and the terminal states (absorbing in ``P``, zero reward)."""
 
     P: np.ndarray
     R: np.ndarray

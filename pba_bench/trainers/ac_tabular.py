@@ -34,7 +34,7 @@ import numpy as np
 from pba_bench import potentials, shaping
 from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
 from pba_bench.envs import registry, tabular
-from pba_bench.trainers.result import RunResult, zero_curve
+from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
@@ -213,10 +213,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
                 a2 = sample(probs, rng.random())
             phi_prev = phi_sa
             o, a = o2, a2
-        curve["env_return"][ep] = ret
-        curve["shaped_return"][ep] = shaped_ret
-        curve["length"][ep] = t
-        curve["reached_goal"][ep] = terminated
+        set_row(curve, ep, ret, shaped_ret, t, terminated)
         if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
             on_progress(ep + 1)
     gym_env.close()

@@ -26,6 +26,15 @@ def zero_curve(episodes: int) -> dict[str, np.ndarray]:
     return {k: np.zeros(episodes, dtype=_DTYPES.get(k, np.float64)) for k in CURVE_COLUMNS}
 
 
+def set_row(curve: dict[str, np.ndarray], episode: int, env_return: float, shaped_return: float, length: int,
+            reached_goal: bool) -> None:
+    """Fill row ``episode`` of a ``zero_curve`` (what the compiled loops write in place)."""
+    curve["env_return"][episode] = env_return
+    curve["shaped_return"][episode] = shaped_return
+    curve["length"][episode] = length
+    curve["reached_goal"][episode] = reached_goal
+
+
 def empty_curve(columns: tuple[str, ...]) -> dict[str, list]:
     """One empty list per column, for trainers that append a row per finished episode."""
     return {k: [] for k in columns}

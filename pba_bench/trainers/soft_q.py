@@ -23,7 +23,7 @@ from pba_bench import potentials, shaping
 from pba_bench.config import SoftQConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
-from pba_bench.trainers.result import RunResult, zero_curve
+from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100
@@ -176,10 +176,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
             if terminated or truncated:
                 break
             o, phi = o2, phi_next
-        curve["env_return"][ep] = ret
-        curve["shaped_return"][ep] = shaped_ret
-        curve["length"][ep] = t
-        curve["reached_goal"][ep] = terminated
+        set_row(curve, ep, ret, shaped_ret, t, terminated)
         if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
             on_progress(ep + 1)
     gym_env.close()
