@@ -150,11 +150,14 @@ def test_batched_ac_nn_equals_the_plain_loop_on_discrete_and_continuous_actions(
 
 
 def test_each_member_gets_its_own_info():
-    # On the gridworld (no compiled twin for ac_nn) the paper's potentials read info["state"].
+    # On the gridworld (no compiled twin for ac_nn) the paper's potentials read info["state"]: each
+    # member of a batch, on its own trajectory, must see its own.
     env = registry.spec("puddle_jump").schema(max_episode_steps=40)
-    batched, plain = ac_nn.train(env, "back", F64, 2, 3), ac_nn.train_reference(env, "back", F64, 2, 3)
-    assert np.allclose(batched.curve["shaped_return"], plain.curve["shaped_return"], rtol=0, atol=1e-10)
-    assert not np.allclose(batched.curve["shaped_return"], batched.curve["env_return"])
+    batch = ac_nn.train_batch(env, [ac_nn.Member("back", F64, seed) for seed in (2, 3, 4)], 3)
+    for seed, batched in zip((2, 3, 4), batch):
+        plain = ac_nn.train_reference(env, "back", F64, seed, 3)
+        assert np.allclose(batched.curve["shaped_return"], plain.curve["shaped_return"], rtol=0, atol=1e-10), seed
+        assert not np.allclose(batched.curve["shaped_return"], batched.curve["env_return"])
 
 
 def test_a_gym_run_does_not_depend_on_its_batch():
