@@ -11,6 +11,7 @@ shell that calls ``run``.
 
 from __future__ import annotations
 
+import copy
 import itertools
 import os
 import re
@@ -18,6 +19,7 @@ import sys
 from pathlib import Path
 from typing import Any
 
+from hydra._internal.config_loader_impl import get_overrides_dirname
 from hydra.core.override_parser.overrides_parser import OverridesParser
 from hydra.core.override_parser.types import Override
 from hydra.errors import HydraException
@@ -47,6 +49,67 @@ def expand(overrides: list[Override]) -> list[list[str]]:
     return [list(job) for job in itertools.product(*choices.values())]
 
 
+class Composer:
+    """The task config and run directory of each job of a sweep, as Hydra composes them.
+
+    Hydra composes (tens of milliseconds) one job per distinct choice of config groups, and per
+    override that is not a plain ``key=value`` of a scalar; the jobs that differ from it only in
+    such values are derived from its config by applying them as Hydra does
+    (``OmegaConf.update(cfg, key, value, merge=True)`` on the struct config), in the folder Hydra
+    would name (``hydra.job.override_dirname``). A value Hydra would reject sends the job through
+    Hydra itself, for Hydra's message. ``tests/test_sweep.py`` checks that every run a sweep
+    stores has the config a solo ``pba-bench`` run composes.
+    """
+
+    STANDARD_SUBDIR = "${hydra.job.override_dirname}"
+
+    def __init__(self, hydra_context: HydraContext, sweep_config: DictConfig):
+        self.loader = hydra_context.config_loader
+        self.sweep_config = sweep_config
+        self.parser = OverridesParser.create(config_loader=self.loader)
+        self.groups = set(self.loader.list_groups(""))
+        naming = sweep_config.hydra.job.config.override_dirname
+        self.naming = (list(naming.exclude_keys), naming.item_sep, naming.kv_sep)
+        self.templates: dict[tuple, DictConfig] = {}
+
+    def _is_value(self, override: Override) -> bool:
+        key = override.key_or_group
+        return (override.package is None and not (override.is_delete() or override.is_add() or override.is_force_add())
+                and key not in self.groups and "/" not in key and not override.is_hydra_override()
+                and not isinstance(override.value(), (dict, list)))
+
+    def _hydra(self, job: list[str]) -> tuple[DictConfig, Path, bool]:
+        cfg = self.loader.load_sweep_config(self.sweep_config, list(job))
+        run_dir = Path(cfg.hydra.sweep.dir) / str(cfg.hydra.sweep.subdir)
+        standard = OmegaConf.to_container(cfg.hydra.sweep, resolve=False)["subdir"] == self.STANDARD_SUBDIR
+        with open_dict(cfg):
+            del cfg["hydra"]
+        return cfg, run_dir, standard
+
+    def compose(self, job: list[str]) -> tuple[DictConfig, Path]:
+        """(task config without Hydra's node, run directory) of one job's overrides."""
+        overrides = self.parser.parse_overrides(list(job))
+        values = [o for o in overrides if self._is_value(o)]
+        signature = tuple(o.input_line for o in overrides if not self._is_value(o))
+        template = self.templates.get(signature)
+        if template is not None:
+            cfg = copy.deepcopy(template)
+            try:
+                for override in values:
+                    OmegaConf.update(cfg, override.key_or_group, override.value(), merge=True)
+            except Exception:  # let Hydra raise its own message for this job
+                cfg = None
+            if cfg is not None:
+                exclude, item_sep, kv_sep = self.naming
+                subdir = get_overrides_dirname([o for o in overrides if not o.is_hydra_override()], exclude,
+                                               item_sep, kv_sep)
+                return cfg, Path(self.sweep_config.hydra.sweep.dir) / subdir
+        cfg, run_dir, standard = self._hydra(job)
+        if standard:
+            self.templates[signature] = cfg
+        return copy.deepcopy(cfg) if standard else cfg, run_dir
+
+
 def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, params: dict[str, str],
         max_batch_size: int | None, arguments: list[str]) -> list:
     """Run a multirun: validate every job, skip complete runs, pack, launch; the launchers' returns."""
@@ -54,11 +117,9 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
     parser = OverridesParser.create(config_loader=hydra_context.config_loader)
     all_jobs = expand(parser.parse_overrides([f"{k}={v}" for k, v in params.items()] + list(arguments)))
     pending = []  # (overrides, composed task config, run directory)
+    composer = Composer(hydra_context, sweep_config)
     for job in all_jobs:
-        cfg = hydra_context.config_loader.load_sweep_config(sweep_config, list(job))
-        run_dir = Path(cfg.hydra.sweep.dir) / str(cfg.hydra.sweep.subdir)
-        with open_dict(cfg):
-            del cfg["hydra"]
+        cfg, run_dir = composer.compose(job)
         build.check(cfg)
         reason = sweep.incomplete_reason(run_dir, cfg) if cfg.resume else sweep.NOT_STARTED
         if reason is not None:

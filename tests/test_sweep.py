@@ -8,6 +8,8 @@ import subprocess
 import sys
 import time
 
+from omegaconf import OmegaConf
+
 CLI = [sys.executable, "-m", "pba_bench.cli"]
 
 
@@ -115,3 +117,19 @@ def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_pat
     assert (packed / "curve.csv").read_bytes() == (tmp_path / "solo/curve.csv").read_bytes()
     unpacked = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "batch_size=1", "name=mc1")
     assert "Launching 4 jobs" in unpacked.stdout + unpacked.stderr
+
+
+def test_every_stored_run_has_the_config_a_solo_run_composes(tmp_path):
+    # The sweeper composes one job per choice of config groups with Hydra and derives the others;
+    # each stored config.yaml must be exactly what `pba-bench <that run's overrides>` composes.
+    from composing import compose
+
+    from pba_bench import build
+
+    sweep(tmp_path, "env.p_jump=0.1,0.5", "scheme=none,back", "seed=0,1", "algo.lr_actor=0.1,0.2", "episodes=3",
+          "env.max_episode_steps=40", "+scheme.potential_kwargs.u1=0.3", "name=derived")
+    run_dirs = [p.parent for p in (tmp_path / "outputs/sweeps/derived").glob("*/summary.json")]
+    assert len(run_dirs) == 16
+    for run_dir in run_dirs:
+        overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
+        assert (run_dir / "config.yaml").read_text() == build.record_text(compose(overrides)), run_dir.name

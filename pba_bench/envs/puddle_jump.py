@@ -332,7 +332,12 @@ def make(env_cfg) -> gym.Env:
 
 def optimal_return(env_cfg) -> float | None:
     """J* of the fully observed env (the benchmark a converged policy must approach), time limit ignored."""
-    model = exact_model(env_cfg.p_jump, False, _layout(env_cfg))
+    return _optimal_return(float(env_cfg.p_jump), _layout(env_cfg))
+
+
+@functools.lru_cache(maxsize=256)  # a sweep's runs share a handful of env configs
+def _optimal_return(p_jump: float, layout: Layout) -> float | None:
+    model = exact_model(p_jump, False, layout)
     return exact.optimal_return(model.P, model.R, model.start, model.terminal)
 
 
