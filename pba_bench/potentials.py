@@ -138,12 +138,20 @@ def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme
     return Potential(path=path, kind=kind, fn=fn, kwargs=tuple(sorted(kwargs.items())), key=key)
 
 
+def kind_of(scheme: str) -> str:
+    """The kind of potential a shaping scheme takes: "state" (pbrs) or "action" (ahead, back)."""
+    return "state" if scheme in STATE_SCHEMES else "action"
+
+
+def _needs(scheme: str) -> str:
+    return f"scheme={scheme} needs {'a state' if kind_of(scheme) == 'state' else 'an action'} potential"
+
+
 def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict | None = None) -> Potential | None:
     """The potential a scheme uses (``path`` or the paper's), or None for ``none``."""
     if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
         return None
-    kind = "state" if scheme in STATE_SCHEMES else "action"
-    return resolve(path or default_path(env_name, scheme), kind, kwargs)
+    return resolve(path or default_path(env_name, scheme), kind_of(scheme), kwargs)
 
 
 @dataclass(frozen=True)
@@ -169,9 +177,9 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
     """
     name, path = scheme_cfg.name, scheme_cfg.get("potential")
     if name != "none" and not path:
-        kind = "state" if name in STATE_SCHEMES else "action"
-        raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: scheme={name} needs {'a state' if kind == 'state' else 'an action'} potential "
-                          f"{SIGNATURES[kind]} -> float and env={env_name} has none built in; set "
+        kind = kind_of(name)
+        raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: {_needs(name)} {SIGNATURES[kind]} -> float "
+                          f"and env={env_name} has none built in; set "
                           f"scheme.{kind}_potential=pkg.module:function (or scheme.potential= for this scheme alone)")
     kwargs = scheme_cfg.get("potential_kwargs")
     kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
@@ -186,9 +194,8 @@ def as_scheme(scheme: Scheme | str, env) -> Scheme:
         return scheme
     if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
         return Scheme(scheme)
-    kind = "state" if scheme in STATE_SCHEMES else "action"
+    kind = kind_of(scheme)
     path = getattr(env, f"{kind}_potential", None)
     if not path:
-        raise ConfigError(f"scheme={scheme} needs {'a state' if kind == 'state' else 'an action'} potential and "
-                          f"env={env.name} has none built in: pass a potentials.Scheme")
+        raise ConfigError(f"{_needs(scheme)} and env={env.name} has none built in: pass a potentials.Scheme")
     return Scheme(scheme, resolve(path, kind, key=f"env.{kind}_potential"))

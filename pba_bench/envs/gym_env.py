@@ -94,18 +94,19 @@ def _key(env_cfg) -> str:
 
 
 @functools.lru_cache(maxsize=64)
-def _model(key: str) -> tabular.OutcomeModel | None:
+def _made(key: str):
+    """(observation space, action space, toy-text model or None) of one ``_key``: the env made once."""
     env_id, kwargs, steps = json.loads(key)
     env = gym.make(registered(env_id).id, max_episode_steps=steps, **kwargs)
     try:
-        return tabular.toy_text_model(env)
+        return env.observation_space, env.action_space, tabular.toy_text_model(env)
     finally:
         env.close()
 
 
 def tabular_model(env_cfg) -> tabular.OutcomeModel | None:
     """The compiled tabular model of a toy-text id (FrozenLake, CliffWalking, Taxi), else None."""
-    return _model(_key(env_cfg))
+    return _made(_key(env_cfg))[2]
 
 
 def convergence(env_cfg, curve: dict) -> dict:
@@ -147,22 +148,12 @@ def validate(cfg) -> None:
             "a finite number, or null for the id's own")
     require(e.converge_window >= 1, "env.converge_window", e.converge_window, "an integer >= 1")
     try:
-        _spaces(_key(e))
+        _made(_key(e))
     except ConfigError:
         raise
     except Exception as exc:  # the env's constructor rejected the kwargs (or failed)
         raise ConfigError(f"env.kwargs={_kwargs(e)} is not allowed: gymnasium.make({spec.id!r}) says "
                           f"{type(exc).__name__}: {str(exc).splitlines()[0] if str(exc) else ''}") from None
-
-
-@functools.lru_cache(maxsize=64)
-def _spaces(key: str):
-    env_id, kwargs, steps = json.loads(key)
-    env = gym.make(registered(env_id).id, max_episode_steps=steps, **kwargs)
-    try:
-        return env.observation_space, env.action_space
-    finally:
-        env.close()
 
 
 SPEC = EnvSpec(name="gym", schema=GymConfig, make=make, convergence=convergence, validate=validate,

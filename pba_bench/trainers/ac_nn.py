@@ -339,9 +339,8 @@ def train_batch(env, members: list[Member], episodes: int,
                 next_action = _sample(head, _policy_out(params, x2, dtype), noise, pre)
 
         alive = active & ~term
-        seen_action = env_action if head.kind == "categorical" else env_action.astype(np.float64)
-        seen_next = head.env_actions(next_action.numpy())
-        seen_next = seen_next if head.kind == "categorical" else seen_next.astype(np.float64)
+        seen_action = head.for_potentials(env_action)
+        seen_next = head.for_potentials(head.env_actions(next_action.numpy()))
         phi_s = _evaluate(state_groups, active, obs, None, infos)
         phi_next = _evaluate(state_groups, alive, obs2, None, infos2)
         phi_sa = _evaluate(action_groups, active, obs, seen_action, infos)
@@ -438,8 +437,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
     code = shaping.scheme_id(scheme.name)
 
     def seen(a):  # the action the env runs, as potentials see it
-        ran = head.env_actions(np.asarray(a)[None])[0]
-        return ran if head.kind == "categorical" else ran.astype(np.float64)
+        return head.for_potentials(head.env_actions(np.asarray(a)[None]))[0]
 
     def phi(kind, o, a, info):  # this scheme's potential of one state (0 if it uses the other kind)
         if pot is None or pot.kind != kind:

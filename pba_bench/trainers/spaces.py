@@ -73,6 +73,10 @@ class ActionHead:
             return np.asarray(sample, np.int64)
         return np.clip(np.asarray(sample, np.float64), self.low, self.high).astype(self.dtype)
 
+    def for_potentials(self, env_actions: np.ndarray) -> np.ndarray:
+        """Env actions as potentials see them: ints, or the clipped Box actions in float64."""
+        return env_actions if self.kind == "categorical" else np.asarray(env_actions).astype(np.float64)
+
     def for_env(self, action: np.ndarray):
         """One agent's env action in the form ``env.step`` takes (an int, or an array of the space's shape)."""
         return int(action) if self.kind == "categorical" else np.asarray(action).reshape(self.shape)
