@@ -4,13 +4,14 @@ back to today's form.
 A run record (``config.yaml``) is a ``record`` block, then the resolved task config. The block
 holds the numerics version of the code that computed the run (``NUMERICS_VERSIONS``, per algo),
 the package version and the SHA-256 of the config's YAML, so that a truncated or edited file is
-told from a complete one. Reading a record (``read_recorded``) migrates legacy forms (records
+told from a complete one. Reading a record (``read_recorded``, ``read_recorded_data``) migrates legacy forms (records
 from before versioning have no block) and gives every key added since at its schema default,
 which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
 """
 
 from __future__ import annotations
 
+import copy
 import dataclasses
 import hashlib
 import inspect
@@ -46,52 +47,62 @@ def _digest(body: str) -> str:
 
 def record_text(cfg: DictConfig) -> str:
     """The ``config.yaml`` text of a run: its ``record`` block, then the resolved config."""
-    body = OmegaConf.to_yaml(OmegaConf.create(OmegaConf.to_container(cfg, resolve=True)))
+    body = files.yaml_text(config.data(cfg))
     record = {"numerics_version": numerics_version(cfg), "package_version": __version__,
               "config_sha256": _digest(body)}
-    return OmegaConf.to_yaml(OmegaConf.create({RECORD_KEY: record})) + body
+    return files.yaml_text({RECORD_KEY: record}) + body
 
 
-def read_recorded(path: Path) -> tuple[DictConfig, dict]:
-    """(config in today's form, record) from a run's ``config.yaml``; see ``upgrade_recorded``.
+def read_recorded_data(path: Path) -> tuple[dict, dict]:
+    """(config in today's form as resolved plain dicts, record) from a run's ``config.yaml``; see ``upgraded``.
 
     ``DamagedRunError`` naming the file if it is missing, unreadable, not a run config, or does
     not match its record's checksum (truncated or edited).
     """
-    cfg = files.read_record_file(path, lambda data: OmegaConf.create(data.decode()))
-    if not isinstance(cfg, DictConfig):
+    data = files.read_record_file(path, files.yaml_data)
+    if not isinstance(data, dict):
         raise DamagedRunError(f"{files.CONFIG} unreadable (not a mapping)")
-    record = cfg.pop(RECORD_KEY, None)
+    record = data.pop(RECORD_KEY, None)
     if record is None:
         record = dict(UNVERSIONED)
     else:
-        record = OmegaConf.to_container(record) if isinstance(record, DictConfig) else {}
+        record = record if isinstance(record, dict) else {}
         if not RECORD_FIELDS <= record.keys():
             raise DamagedRunError(f"{files.CONFIG} has an incomplete record block (lacks "
                                   f"{', '.join(sorted(RECORD_FIELDS - record.keys()))})")
-        if record["config_sha256"] != _digest(OmegaConf.to_yaml(cfg)):
+        if record["config_sha256"] != _digest(files.yaml_text(data)):
             raise DamagedRunError(f"{files.CONFIG} does not match its record's checksum (truncated or edited)")
     try:
-        return upgrade_recorded(cfg), record
+        data = upgraded(data)
+        if any("${" in str(v) for group in data.values() if isinstance(group, dict) for v in group.values()):
+            data = OmegaConf.to_container(OmegaConf.create(data), resolve=True)  # defaults that read other keys
+        return data, record
     except Exception as exc:  # keys missing or of the wrong kind: not a config this code wrote
         raise DamagedRunError(f"{files.CONFIG} unreadable (not a run config: {type(exc).__name__})") from None
+
+
+def read_recorded(path: Path) -> tuple[DictConfig, dict]:
+    """``read_recorded_data`` with the config as a ``DictConfig``."""
+    data, record = read_recorded_data(path)
+    return OmegaConf.create(data), record
 
 
 LEGACY_POTENTIAL_KEYS = ("u0", "u1", "advice_high")
 
 
-def _upgrade_potentials(cfg: DictConfig) -> DictConfig:
+def _upgrade_potentials(data: dict) -> dict:
     # Runs recorded before potentials were configurable (up to commit f1ca013) kept the gridworld's
     # potential parameters in env.u0/u1/advice_high and had no scheme.potential: they become the
     # paper's function and, where they differ from its defaults, scheme.potential_kwargs.
-    if "potential" in cfg.scheme:
-        return cfg
-    legacy = {k: cfg.env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in cfg.env}
-    potential = potentials.for_scheme(cfg.scheme.name, cfg.env.name)
-    cfg.scheme.potential = potential.path if potential else None
+    scheme, env = data["scheme"], data["env"]
+    if "potential" in scheme:
+        return data
+    legacy = {k: env.pop(k) for k in LEGACY_POTENTIAL_KEYS if k in env}
+    potential = potentials.for_scheme(scheme["name"], env["name"])
+    scheme["potential"] = potential.path if potential else None
     defaults = {k: p.default for k, p in inspect.signature(potential.fn).parameters.items()} if potential else {}
-    cfg.scheme.potential_kwargs = {k: v for k, v in legacy.items() if k in defaults and v != defaults[k]}
-    return cfg
+    scheme["potential_kwargs"] = {k: v for k, v in legacy.items() if k in defaults and v != defaults[k]}
+    return data
 
 
 def _defaults(schema) -> dict:
@@ -105,15 +116,12 @@ def _defaults(schema) -> dict:
     return out
 
 
-def upgrade_recorded(cfg: DictConfig) -> DictConfig:
-    """A recorded config in today's form: legacy potentials migrated, later keys at their defaults.
-
-    Recorded values always win; a key the record lacks gets its schema default, so an old run
-    reads exactly like one recorded today (a resumed sweep sees no mismatch, a rerun computes
-    the same numbers).
-    """
-    cfg = _upgrade_potentials(cfg)
-    data = OmegaConf.to_container(cfg)
+def upgraded(data: dict) -> dict:
+    """A recorded config (plain dicts) in today's form: legacy potentials migrated, later keys at
+    their defaults. Recorded values always win; a key the record lacks gets its schema default, so
+    an old run reads exactly like one recorded today (a resumed sweep sees no mismatch, a rerun
+    computes the same numbers). ``data`` is left unchanged."""
+    data = _upgrade_potentials(copy.deepcopy(data))
     env_spec = registry.ENVS.get(data["env"]["name"])
     groups = {"env": env_spec.schema if env_spec else None,
               "algo": config.ALGO_SCHEMAS.get(data["algo"]["name"]), "scheme": config.SchemeConfig}
@@ -122,7 +130,12 @@ def upgrade_recorded(cfg: DictConfig) -> DictConfig:
     for group, schema in groups.items():
         if schema is not None:  # an unknown name is left for validate() to reject
             data[group] = {**_defaults(schema), **data[group]}
-    return OmegaConf.create(data)
+    return data
+
+
+def upgrade_recorded(cfg: DictConfig) -> DictConfig:
+    """``upgraded`` for a ``DictConfig``."""
+    return OmegaConf.create(upgraded(OmegaConf.to_container(cfg)))
 
 
 def register_configs() -> None:
@@ -133,8 +146,8 @@ def register_configs() -> None:
 
 def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a validated config."""
-    env = registry.spec(cfg.env.name).schema(**OmegaConf.to_container(cfg.env, resolve=True))
-    algo = config.ALGO_SCHEMAS[cfg.algo.name](**OmegaConf.to_container(cfg.algo, resolve=True))
+    env = registry.spec(cfg.env.name).schema(**config.data(cfg.env))
+    algo = config.ALGO_SCHEMAS[cfg.algo.name](**config.data(cfg.algo))
     if hasattr(algo, "hidden"):
         algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
     return env, potentials.from_config(cfg.scheme, cfg.env.name), algo
@@ -160,9 +173,10 @@ def check(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
     (``config.validate``), the env's keys (its spec's ``validate``), the algo against the env's
     spaces and options, and the potential, evaluated where the env's trainers first call it.
     Returns the (env, scheme, algo) objects it checked, for the trainer."""
+    cfg = config.plain(cfg)
     env_spec = registry.spec(cfg.env.name)
     env_spec.validate(cfg)
-    env = env_spec.schema(**OmegaConf.to_container(cfg.env, resolve=True))
+    env = env_spec.schema(**cfg.env)
     check_spaces(cfg.algo.name, env)
     require(cfg.task != "exact" or env_spec.exact_analysis is not None, "env", env.name,
             f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment=exact")

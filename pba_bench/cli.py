@@ -6,6 +6,7 @@ The Hydra task function is a thin layer over ``pba_bench.runner.run``.
 from __future__ import annotations
 
 import contextlib
+import json
 import os
 import re
 import sys
@@ -22,7 +23,7 @@ from omegaconf.errors import OmegaConfBaseException
 from tqdm import tqdm
 
 from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
-from pba_bench import build
+from pba_bench import build, config
 from pba_bench import runner
 from pba_bench.errors import ConfigError, PbaBenchError
 from pba_bench.sweeper import SWEEP_SIZE_ENV
@@ -120,13 +121,13 @@ def _run_packed(spec_path: str) -> list[dict]:
     if not Path(spec_path).is_file():
         raise ConfigError(f"batch_spec={spec_path} is not allowed: it is set by the sweeper on a packed job (the "
                           "file listing its runs); leave it unset")
-    spec = OmegaConf.load(spec_path)
-    members = [(OmegaConf.create(OmegaConf.to_container(m.config)), Path(m.run_dir), list(m.overrides))
-               for m in spec.members]
+    spec = json.loads(Path(spec_path).read_text())
+    members = [(config.plain(m["config"]), Path(m["run_dir"]), list(m["overrides"])) for m in spec["members"]]
 
     def announce(i: int, summary: dict) -> None:
-        m = spec.members[i]
-        print(f"[{m.index}/{spec.total}] {Path(m.run_dir).name}: {runner.one_line(summary, m.config.env.name)}", flush=True)
+        m = spec["members"][i]
+        print(f"[{m['index']}/{spec['total']}] {Path(m['run_dir']).name}: "
+              f"{runner.one_line(summary, m['config']['env']['name'])}", flush=True)
 
     return runner.run_batch(members, announce)
 

@@ -15,7 +15,7 @@ import math
 from dataclasses import dataclass, field
 from typing import Any
 
-from omegaconf import MISSING, DictConfig, OmegaConf
+from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
 from pba_bench import potentials
 from pba_bench.errors import ConfigError
@@ -136,6 +136,39 @@ def finite(value: Any) -> bool:
     return isinstance(value, (int, float)) and math.isfinite(value)
 
 
+class Plain(dict):
+    """A resolved config as nested dicts that also read as attributes (``cfg.algo.name``): what the
+    checks read. OmegaConf's node access costs microseconds a key, and a sweep checks every run
+    twice (the sweeper, then the job)."""
+
+    def __getattr__(self, key: str) -> Any:
+        try:
+            return self[key]
+        except KeyError:
+            raise AttributeError(key) from None
+
+
+def plain(cfg: DictConfig | dict) -> Plain:
+    """``cfg`` resolved, as ``Plain`` dicts (lists stay lists)."""
+    if isinstance(cfg, Plain):
+        return cfg
+    data = OmegaConf.to_container(cfg, resolve=True) if isinstance(cfg, DictConfig) else cfg
+
+    def wrap(value: Any) -> Any:
+        if isinstance(value, dict):
+            return Plain({k: wrap(v) for k, v in value.items()})
+        if isinstance(value, list):
+            return [wrap(v) for v in value]
+        return value
+
+    return wrap(data)
+
+
+def data(node: Any) -> Any:
+    """Plain data of a config node: a resolved container of an OmegaConf node, the node itself otherwise."""
+    return OmegaConf.to_container(node, resolve=True) if isinstance(node, (DictConfig, ListConfig)) else node
+
+
 def require(ok: bool, key: str, value: Any, allowed: str) -> None:
     """``ConfigError`` "key=value is not allowed: allowed" unless ``ok``."""
     if not ok:
@@ -201,7 +234,7 @@ def _validate_sb3(cfg: DictConfig) -> None:
     cls = getattr(stable_baselines3, SB3_CLASSES[algo])
     require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
              f"one of {', '.join(sorted(cls.policy_aliases))}")
-    hyper = OmegaConf.to_container(cfg.algo.hyperparams, resolve=True)
+    hyper = data(cfg.algo.hyperparams)
     reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
     if reserved:
         require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],

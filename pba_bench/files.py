@@ -15,6 +15,8 @@ from pathlib import Path
 from typing import Any
 
 import pandas as pd
+import yaml
+from omegaconf._utils import get_omega_conf_dumper, get_yaml_loader
 
 from pba_bench.errors import DamagedRunError
 
@@ -52,6 +54,37 @@ def curve_csv_text(curve: dict) -> str:
     n = len(next(iter(curve.values())))
     frame = pd.DataFrame({"episode": range(1, n + 1), **curve})
     return frame.to_csv(index=False, lineterminator="\n")
+
+
+# libyaml's emitter and parser with OmegaConf's rules (its quoting of strings that read as numbers
+# or booleans; its float and no-timestamp resolvers): the same text as OmegaConf.to_yaml and the same
+# data as OmegaConf's loader, 4-20x faster, which is most of a big gridworld sweep's bookkeeping.
+# tests/test_files.py holds them to OmegaConf's own output.
+_CDumper = getattr(yaml, "CSafeDumper", yaml.SafeDumper)
+_CLoader = getattr(yaml, "CSafeLoader", yaml.SafeLoader)
+
+
+class _Dumper(_CDumper):
+    pass
+
+
+class _Loader(_CLoader):
+    pass
+
+
+_Dumper.add_representer(str, get_omega_conf_dumper().yaml_representers[str])
+_Dumper.add_multi_representer(dict, yaml.representer.SafeRepresenter.represent_dict)  # config.Plain too
+_Loader.yaml_implicit_resolvers = get_yaml_loader().yaml_implicit_resolvers
+
+
+def yaml_text(data: Any) -> str:
+    """``OmegaConf.to_yaml(OmegaConf.create(data))`` of plain data (dicts, lists, scalars), byte for byte."""
+    return yaml.dump(data, Dumper=_Dumper, default_flow_style=False, allow_unicode=True, sort_keys=False)
+
+
+def yaml_data(text: str | bytes) -> Any:
+    """Plain data of YAML text as OmegaConf reads it (its float and timestamp rules)."""
+    return yaml.load(text, Loader=_Loader)
 
 
 def write_json(path: Path, obj: dict) -> None:

@@ -10,7 +10,7 @@ from pathlib import Path
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import build, files, metrics, sweep
+from pba_bench import build, config, files, metrics, sweep
 from pba_bench.envs import registry
 from pba_bench.trainers import ac_tabular, soft_q
 from pba_bench.trainers.result import RunResult
@@ -94,8 +94,8 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     for cfg, run_dir, overrides in members:
         run_dir = _prepare(cfg, run_dir)
         (run_dir / ".hydra").mkdir(exist_ok=True)
-        files.write_atomic(run_dir / ".hydra" / "config.yaml", OmegaConf.to_yaml(cfg))
-        files.write_atomic(run_dir / ".hydra" / "overrides.yaml", OmegaConf.to_yaml(OmegaConf.create(list(overrides))))
+        files.write_atomic(run_dir / ".hydra" / "config.yaml", files.yaml_text(config.data(cfg)))
+        files.write_atomic(run_dir / ".hydra" / "overrides.yaml", files.yaml_text(list(overrides)))
         dirs.append(run_dir)
     summaries = []
     if objects[0][2].name == "ac_nn":

@@ -102,7 +102,7 @@ def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
         return f"{files.SUMMARY} missing"
     try:
         summary = files.read_summary(run_dir)
-        stored, record = build.read_recorded(run_dir / files.CONFIG)
+        stored, record = build.read_recorded_data(run_dir / files.CONFIG)
     except DamagedRunError as exc:
         return str(exc)
     stored = result_config(stored)

@@ -49,19 +49,30 @@ def expand(overrides: list[Override]) -> list[list[str]]:
     return [list(job) for job in itertools.product(*choices.values())]
 
 
+def _strings(data: Any) -> list[str]:
+    """Every string value inside nested dicts and lists."""
+    if isinstance(data, dict):
+        return [t for v in data.values() for t in _strings(v)]
+    if isinstance(data, list):
+        return [t for v in data for t in _strings(v)]
+    return [data] if isinstance(data, str) else []
+
+
 class Composer:
-    """The task config and run directory of each job of a sweep, as Hydra composes them.
+    """The resolved task config and run directory of each job of a sweep, as Hydra composes them.
 
     Hydra composes (tens of milliseconds) one job per distinct choice of config groups, and per
     override that is not a plain ``key=value`` of a scalar; the jobs that differ from it only in
     such values are derived from its config by applying them as Hydra does
-    (``OmegaConf.update(cfg, key, value, merge=True)`` on the struct config), in the folder Hydra
-    would name (``hydra.job.override_dirname``). A value Hydra would reject sends the job through
-    Hydra itself, for Hydra's message. ``tests/test_sweep.py`` checks that every run a sweep
-    stores has the config a solo ``pba-bench`` run composes.
+    (``OmegaConf.update(cfg, key, value, merge=True)`` on the struct config, which checks each
+    value's type), resolving, and putting the old values back, in the folder Hydra would name
+    (``hydra.job.override_dirname``). A value Hydra would reject sends the job through Hydra
+    itself, for Hydra's message. ``tests/test_sweep.py`` checks that every run a sweep stores has
+    the config a solo ``pba-bench`` run composes.
     """
 
     STANDARD_SUBDIR = "${hydra.job.override_dirname}"
+    _UNSET = object()
 
     def __init__(self, hydra_context: HydraContext, sweep_config: DictConfig):
         self.loader = hydra_context.config_loader
@@ -71,6 +82,8 @@ class Composer:
         naming = sweep_config.hydra.job.config.override_dirname
         self.naming = (list(naming.exclude_keys), naming.item_sep, naming.kv_sep)
         self.templates: dict[tuple, DictConfig] = {}
+        self.resolved: dict[tuple, dict] = {}
+        self.interpolations: dict[tuple, list[str] | None] = {}  # None: every key may be read
 
     def _is_value(self, override: Override) -> bool:
         key = override.key_or_group
@@ -86,19 +99,54 @@ class Composer:
             del cfg["hydra"]
         return cfg, run_dir, standard
 
-    def compose(self, job: list[str]) -> tuple[DictConfig, Path]:
-        """(task config without Hydra's node, run directory) of one job's overrides."""
+    def _derive(self, signature: tuple, values: list[Override]) -> config.Plain | None:
+        """The template with ``values`` applied, resolved; None if Hydra's rule rejects one. The
+        template is updated in place (which checks and converts each value) and put back; when no
+        interpolation can read a changed key, the converted values go into a copy of the template's
+        resolved form, since resolving the whole config again is most of a derived job's cost."""
+        template = self.templates[signature]
+        old, new = [], []
+        try:
+            for override in values:
+                key = override.key_or_group
+                old.append((key, OmegaConf.select(template, key, default=self._UNSET)))
+                OmegaConf.update(template, key, override.value(), merge=True)
+                new.append((key, OmegaConf.select(template, key)))
+            interpolations = self.interpolations[signature]
+            if interpolations is None or any(key in text for key, _ in new for text in interpolations) or \
+                    any(isinstance(value, str) and "${" in value for _, value in new):
+                return config.plain(template)
+            cfg = copy.deepcopy(self.resolved[signature])
+            for key, value in new:
+                *parents, leaf = key.split(".")
+                node = cfg
+                for part in parents:
+                    node = node[part]
+                node[leaf] = value
+            return config.plain(cfg)
+        except Exception:  # let Hydra raise its own message for this job
+            return None
+        finally:
+            for key, value in reversed(old):
+                if value is not self._UNSET:
+                    OmegaConf.update(template, key, value, merge=True)
+
+    def _keep(self, signature: tuple, cfg: DictConfig) -> None:
+        """Keep a Hydra-composed config as the template of its signature, with its resolved form
+        and its interpolations (a relative one or a resolver call counts as reading every key)."""
+        self.templates[signature] = cfg
+        self.resolved[signature] = OmegaConf.to_container(cfg, resolve=True)
+        texts = [t for t in _strings(OmegaConf.to_container(cfg, resolve=False)) if "${" in t]
+        self.interpolations[signature] = None if any("${." in t or ":" in t for t in texts) else texts
+
+
+    def compose(self, job: list[str]) -> tuple[config.Plain, Path]:
+        """(resolved task config without Hydra's node, run directory) of one job's overrides."""
         overrides = self.parser.parse_overrides(list(job))
         values = [o for o in overrides if self._is_value(o)]
         signature = tuple(o.input_line for o in overrides if not self._is_value(o))
-        template = self.templates.get(signature)
-        if template is not None:
-            cfg = copy.deepcopy(template)
-            try:
-                for override in values:
-                    OmegaConf.update(cfg, override.key_or_group, override.value(), merge=True)
-            except Exception:  # let Hydra raise its own message for this job
-                cfg = None
+        if signature in self.templates:
+            cfg = self._derive(signature, values)
             if cfg is not None:
                 exclude, item_sep, kv_sep = self.naming
                 subdir = get_overrides_dirname([o for o in overrides if not o.is_hydra_override()], exclude,
@@ -106,8 +154,8 @@ class Composer:
                 return cfg, Path(self.sweep_config.hydra.sweep.dir) / subdir
         cfg, run_dir, standard = self._hydra(job)
         if standard:
-            self.templates[signature] = cfg
-        return copy.deepcopy(cfg) if standard else cfg, run_dir
+            self._keep(signature, cfg)
+        return config.plain(cfg), run_dir
 
 
 def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, params: dict[str, str],
@@ -209,7 +257,7 @@ def pack(pending: list, spec_dir: Path) -> list[list[str]]:
         key = sweep.batch_key(cfg) if cfg.batch_size > 1 else None
         groups.setdefault(key if key is not None else f"solo:{index}", []).append((index, job, cfg, run_dir))
     if spec_dir.is_dir():
-        for old in spec_dir.glob("*.yaml"):
+        for old in [*spec_dir.glob("*.json"), *spec_dir.glob("*.yaml")]:  # .yaml: written before JSON specs
             old.unlink()
     jobs = []
     for key, members in groups.items():
@@ -225,8 +273,8 @@ def pack(pending: list, spec_dir: Path) -> list[list[str]]:
             spec_dir.mkdir(parents=True, exist_ok=True)
             name = f"{len(jobs):04d}"
             spec = {"total": len(pending), "members": [
-                {"index": i, "run_dir": str(d), "overrides": j, "config": OmegaConf.to_container(c, resolve=True)}
+                {"index": i, "run_dir": str(d), "overrides": j, "config": config.data(c)}
                 for i, j, c, d in chunk]}
-            files.write_atomic(spec_dir / f"{name}.yaml", OmegaConf.to_yaml(OmegaConf.create(spec)))
-            jobs.append([*chunk[0][1], f"batch_spec={spec_dir / name}.yaml", f"hydra.sweep.subdir=.batches/{name}"])
+            files.write_json(spec_dir / f"{name}.json", spec)  # JSON: a 2,000-run sweep's specs parse in ms
+            jobs.append([*chunk[0][1], f"batch_spec={spec_dir / name}.json", f"hydra.sweep.subdir=.batches/{name}"])
     return jobs

@@ -107,7 +107,7 @@ def test_slurm_launcher_config_composes(tmp_path):
 def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_path):
     tiny = ["env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=30"]
     proc = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "name=mc")
-    specs = list((tmp_path / "outputs/sweeps/mc/.batches").glob("*.yaml"))
+    specs = list((tmp_path / "outputs/sweeps/mc/.batches").glob("*.json"))
     assert len(specs) == 1 and "Launching 1 jobs" in proc.stdout + proc.stderr
     assert len(re.findall(r"^\[\d/4\] ", proc.stdout, flags=re.M)) == 4
     packed = tmp_path / "outputs/sweeps/mc/algo=ac_nn,env.max_episode_steps=30,env=mountain_car,episodes=2,scheme=back,seed=1"
@@ -126,10 +126,12 @@ def test_every_stored_run_has_the_config_a_solo_run_composes(tmp_path):
 
     from pba_bench import build
 
-    sweep(tmp_path, "env.p_jump=0.1,0.5", "scheme=none,back", "seed=0,1", "algo.lr_actor=0.1,0.2", "episodes=3",
-          "env.max_episode_steps=40", "+scheme.potential_kwargs.u1=0.3", "name=derived")
+    # env.state_potential is read by scheme.state_potential's interpolation: a derived job must re-resolve it
+    pbrs = "pba_bench.paper_potentials:puddle_jump_pbrs,pba_bench.paper_potentials:puddle_jump_authors_pbrs"
+    sweep(tmp_path, "env.p_jump=0.1,0.5", "scheme=none,pbrs", "seed=0,1", "algo.lr_actor=0.1,0.2", "episodes=3",
+          "env.max_episode_steps=40", f"env.state_potential={pbrs}", "+scheme.potential_kwargs.u1=0.3", "name=derived")
     run_dirs = [p.parent for p in (tmp_path / "outputs/sweeps/derived").glob("*/summary.json")]
-    assert len(run_dirs) == 16
+    assert len(run_dirs) == 32
     for run_dir in run_dirs:
         overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
         assert (run_dir / "config.yaml").read_text() == build.record_text(compose(overrides)), run_dir.name

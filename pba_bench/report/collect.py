@@ -7,9 +7,9 @@ from pathlib import Path
 
 import numpy as np
 import pandas as pd
-from omegaconf import OmegaConf
 
 from pba_bench import build, files
+from pba_bench.config import plain
 from pba_bench.errors import DamagedRunError, NoRunsError
 from pba_bench.sweep import NON_RESULT_KEYS, check_summary, flatten
 
@@ -71,16 +71,15 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
         for run_dir in run_dirs(top):
             try:
                 summary = files.read_summary(run_dir)
-                recorded, record = build.read_recorded(run_dir / files.CONFIG)
+                config, record = build.read_recorded_data(run_dir / files.CONFIG)
             except DamagedRunError as exc:  # user data: name it, keep going
                 unfinished = " (not finished, or damaged)" if str(exc) == f"{files.SUMMARY} missing" else ""
                 problems.append(f"{run_dir}: {exc}{unfinished}; skipped")
                 continue
-            config = OmegaConf.to_container(recorded, resolve=True)
             if config.get("task", "train") != "train":
                 continue
             try:
-                check_summary(summary, recorded)
+                check_summary(summary, plain(config))
             except DamagedRunError as exc:
                 problems.append(f"{run_dir}: {exc}; skipped")
                 continue

@@ -32,7 +32,7 @@ def curve_bands(runs: pd.DataFrame, curves: dict, keys: list[str]) -> pd.DataFra
             continue
         n = min(len(c) for c in stack)
         data = np.stack([c[:n] for c in stack])
-        low, high = stats.bootstrap_mean_ci(data)
+        low, high = stats.bootstrap_mean_ci(data, stats.BAND_RESAMPLES)
         frames.append(pd.DataFrame({"group": _name(keys, values), "episode": np.arange(1, n + 1),
                                     "mean_env_return": data.mean(axis=0), "ci_low": low, "ci_high": high,
                                     "seeds": len(stack)}))

@@ -7,6 +7,9 @@ from scipy import stats
 
 CONFIDENCE = 0.95
 N_RESAMPLES = 9999
+# A learning curve's band (one CI per episode, drawn as shading) takes 999: 10x less work for a
+# 2,000-run sweep's report; the tables' intervals keep 9999.
+BAND_RESAMPLES = 999
 SEED = 0  # fixed, so a report is reproducible
 
 
@@ -20,7 +23,7 @@ def _mean(x, axis=-1):
     return np.mean(x, axis=axis)
 
 
-def bootstrap_mean_ci(values: np.ndarray) -> tuple[float, float]:
+def bootstrap_mean_ci(values: np.ndarray, n_resamples: int = N_RESAMPLES) -> tuple[float, float]:
     """95 % percentile-bootstrap CI of the mean along the first axis (NaN for fewer than 2 values).
 
     ``values`` may be 2-D (seeds x episodes): one vectorised bootstrap gives a CI per column.
@@ -30,7 +33,7 @@ def bootstrap_mean_ci(values: np.ndarray) -> tuple[float, float]:
         nan = np.full(values.shape[1:], np.nan) if values.ndim > 1 else np.nan
         return nan, nan
     res = stats.bootstrap((values,), _mean, axis=0, vectorized=True, confidence_level=CONFIDENCE,
-                          n_resamples=N_RESAMPLES, method="percentile", rng=np.random.default_rng(SEED))
+                          n_resamples=n_resamples, method="percentile", rng=np.random.default_rng(SEED))
     if values.ndim > 1:
         return res.confidence_interval.low, res.confidence_interval.high
     return float(res.confidence_interval.low), float(res.confidence_interval.high)

@@ -130,11 +130,12 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     m = model
+    steps = registry.time_limit(env)
     for first in range(0, episodes, chunk):
         count = min(chunk, episodes - first)
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
-                      m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, registry.time_limit(env), phi_s,
+                      m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps, phi_s,
                       phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
                       ACTOR_UPDATES.index(algo.actor_update), _first_action(env, scheme), scheme.terminal_potential)
         if on_progress is not None:
