@@ -30,7 +30,7 @@ from pba_bench.errors import ConfigError, DamagedRunError
 # a changed update order); never for new keys whose defaults keep the old numbers. A sweep then
 # treats runs recorded with another version as different runs. Records made before versioning
 # carry no record block and are version 1.
-NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 1, "sb3_a2c": 1, "sb3_ppo": 1}
+NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 2, "sb3_a2c": 1, "sb3_ppo": 1}
 RECORD_KEY = "record"
 RECORD_FIELDS = {"numerics_version", "package_version", "config_sha256"}
 UNVERSIONED = {"numerics_version": 1, "package_version": None}

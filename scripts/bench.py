@@ -4,9 +4,12 @@
     python scripts/bench.py --quick    # fewer steps, for a smoke check
 
 Rows: tabular AC-PBA compiled vs its plain Python reference loop (same config, same seed);
-compiled soft-Q, against the same plain loop; batched neural AC-PBA on mountain car at N agents
-(agent-steps/s) vs the plain single-agent gymnasium loop and vs Stable-Baselines3's A2C on the
-same env (``pip install -e ".[bench]"``; the row is skipped without it).
+compiled soft-Q, against the same plain loop; neural AC-PBA at N agents (agent-steps/s): the fused
+trainer vs the torch batched trainer it replaced (``trainers/ac_nn_torch.py``), vs the plain
+single-agent gymnasium loop and vs Stable-Baselines3's A2C on mountain car (``pip install -e
+".[bench]"``; the SB3 rows are skipped without it), and fused vs torch on CartPole-v1 (a
+categorical head, one gymnasium env per agent). Ends with FLOPs and bytes per agent-step and the
+fraction of the core's measured float32 GEMM peak the fused trainer reaches.
 """
 
 from __future__ import annotations
@@ -20,7 +23,8 @@ import numpy as np
 from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
-from pba_bench.trainers import ac_nn, ac_tabular, soft_q
+from pba_bench.envs.gym_env import GymConfig
+from pba_bench.trainers import ac_nn, ac_nn_torch, ac_tabular, soft_q
 
 
 def steps_per_second(fn, *args) -> tuple[float, int]:
@@ -67,9 +71,20 @@ def sb3_a2c_steps_per_second(steps: int, shaped: bool = False) -> float | None:
     return steps / (time.perf_counter() - tic)
 
 
-def bench_mountain_car(quick: bool) -> list[tuple[str, float, str, float]]:
+def _lockstep(train_batch, env, algo, n: int, episodes: int = 1) -> float:
+    """Agent-steps/s of one ``train_batch`` call with n members (the four schemes in turn)."""
+    members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
+    tic = time.perf_counter()
+    results = train_batch(env, members, episodes)
+    return sum(r.env_steps for r in results) / (time.perf_counter() - tic)
+
+
+def bench_neural(quick: bool) -> list[tuple[str, float, str, float]]:
+    """The fused trainer vs the torch batched trainer it replaced (``ac_nn_torch``, same run) vs
+    the plain single-agent loop vs SB3 A2C, on mountain car; fused vs torch on CartPole too."""
     env, algo = MountainCarConfig(), AcNNConfig()
-    ac_nn.train(env, "back", algo, 0, 1)  # compile the Adam kernel, warm torch up
+    for train_batch in (ac_nn.train_batch, ac_nn_torch.train_batch):  # compile / warm up outside the timing
+        train_batch(env, [ac_nn.Member("back", algo, 0), ac_nn.Member("ahead", algo, 1)], 1)
     plain, _ = steps_per_second(ac_nn.train_reference, env, "back", algo, 0, 1)
     sb3 = sb3_a2c_steps_per_second(1000 if quick else 10000)
     rows = [("mountain car, plain single-agent loop", plain, "-", 1.0)]
@@ -78,14 +93,58 @@ def bench_mountain_car(quick: bool) -> list[tuple[str, float, str, float]]:
         shaped = sb3_a2c_steps_per_second(1000 if quick else 10000, shaped=True)
         rows.append(("mountain car, SB3 A2C + LookBackAdvice wrapper", shaped, "SB3 A2C", shaped / sb3))
     for n in (1, 10) if quick else (1, 10, 40, 100):
-        members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
-        tic = time.perf_counter()
-        results = ac_nn.train_batch(env, members, 1)
-        sps = sum(r.env_steps for r in results) / (time.perf_counter() - tic)
-        rows.append((f"mountain car, batched N={n}", sps, "plain single-agent loop", sps / plain))
+        torch_sps = _lockstep(ac_nn_torch.train_batch, env, algo, n)
+        fused_sps = _lockstep(ac_nn.train_batch, env, algo, n)
+        rows.append((f"mountain car, torch batched N={n}", torch_sps, "plain single-agent loop", torch_sps / plain))
+        rows.append((f"mountain car, fused N={n}", fused_sps, "torch batched, same N", fused_sps / torch_sps))
+        rows.append((f"mountain car, fused N={n}", fused_sps, "plain single-agent loop", fused_sps / plain))
         if sb3 is not None:
-            rows.append((f"mountain car, batched N={n}", sps, "SB3 A2C", sps / sb3))
+            rows.append((f"mountain car, fused N={n}", fused_sps, "SB3 A2C", fused_sps / sb3))
+    cart_algo = AcNNConfig(lr_actor=1e-3, lr_critic=1e-3)
+    pot = {"state": "pba_bench.examples.cartpole:upright", "action": "pba_bench.examples.cartpole:push_under_the_lean"}
+    cartpole = GymConfig(id="CartPole-v1", state_potential=pot["state"], action_potential=pot["action"])
+    for train_batch in (ac_nn.train_batch, ac_nn_torch.train_batch):
+        train_batch(cartpole, [ac_nn.Member("back", cart_algo, 0)], 1)
+    for n in (1, 10) if quick else (10, 40):
+        torch_sps = _lockstep(ac_nn_torch.train_batch, cartpole, cart_algo, n, 5)
+        fused_sps = _lockstep(ac_nn.train_batch, cartpole, cart_algo, n, 5)
+        rows.append((f"CartPole-v1 (categorical), torch batched N={n}", torch_sps, "-", 1.0))
+        rows.append((f"CartPole-v1 (categorical), fused N={n}", fused_sps, "torch batched, same N",
+                     fused_sps / torch_sps))
     return rows
+
+
+def peak_gflops() -> float:
+    """One core's float32 GEMM rate (torch, one thread, 1024 x 1024): the practical peak."""
+    import torch
+
+    threads = torch.get_num_threads()
+    torch.set_num_threads(1)
+    try:
+        a, b = torch.randn(1024, 1024), torch.randn(1024, 1024)
+        torch.mm(a, b)
+        tic, reps = time.perf_counter(), 20
+        for _ in range(reps):
+            torch.mm(a, b)
+        return 2 * 1024 ** 3 * reps / (time.perf_counter() - tic) / 1e9
+    finally:
+        torch.set_num_threads(threads)
+
+
+def work_per_agent_step(hidden=(64, 64), obs=2, head=2) -> tuple[float, float]:
+    """(FLOPs, bytes) of one fused mountain-car agent-step, counted from the layer sizes: value
+    forward at s and s', policy forward at s (sampling), both backward passes, Adam; tanh ~45 FLOPs
+    (its two polynomials); bytes: parameters read by 3 forwards and 2 backwards, gradient written
+    and read, Adam's m and v read and written, parameters written (float32)."""
+    policy, value = [obs, *hidden, head], [obs, *hidden, 1]
+    macs = lambda sizes: sum(a * b for a, b in zip(sizes[:-1], sizes[1:]))  # noqa: E731
+    params = sum(a * b + b for sizes in (policy, value) for a, b in zip(sizes[:-1], sizes[1:]))
+    tanh_units = sum(hidden)
+    forward = 2 * (2 * macs(value) + macs(policy)) + 3 * tanh_units * 45
+    backward = sum(macs(s) + 2 * (macs(s) - s[0] * s[1]) for s in (policy, value))
+    adam = 12 * params
+    bytes_ = 4 * params * (5 + 2 + 4 + 1)
+    return float(forward + backward + adam), float(bytes_)
 
 
 def main() -> None:
@@ -94,12 +153,21 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()} "
           f"numpy {np.__version__}")
-    rows = bench_tabular(args.quick) + bench_mountain_car(args.quick)
+    rows = bench_tabular(args.quick) + bench_neural(args.quick)
     width = max(len(r[0]) for r in rows)
     print(f"{'trainer':<{width}}  {'env steps/s':>12}  ratio vs baseline")
     for name, sps, baseline, ratio in rows:
         print(f"{name:<{width}}  {sps:>12,.0f}  {ratio:>6.1f}x  ({baseline})" if baseline != "-"
               else f"{name:<{width}}  {sps:>12,.0f}       1.0x  (baseline)")
+    flops, bytes_ = work_per_agent_step()
+    peak = peak_gflops()
+    fused40 = next((sps for name, sps, base, _ in rows if name == "mountain car, fused N=40"), None)
+    print(f"\nfused mountain-car agent-step: ~{flops / 1e3:.0f} kFLOP, ~{bytes_ / 1e3:.0f} KB touched (counted from "
+          f"the layer sizes); one core's float32 GEMM peak here: {peak:.0f} GFLOP/s")
+    if fused40 is not None:
+        rate = fused40 * flops / 1e9
+        print(f"at N=40: {rate:.1f} GFLOP/s on 2 cores = {rate / (2 * peak):.1%} of 2 x that peak, "
+              f"{fused40 * bytes_ / 1e9:.1f} GB/s through the caches")
 
 
 if __name__ == "__main__":

@@ -7,7 +7,7 @@ import torch
 from pba_bench import files, metrics
 from pba_bench.config import AcNNConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
-from pba_bench.trainers import ac_nn
+from pba_bench.trainers import ac_nn, ac_nn_torch
 
 ENV = MountainCarConfig()
 F64 = AcNNConfig(dtype="float64", hidden=(64, 64))
@@ -37,11 +37,12 @@ def test_a_run_does_not_depend_on_its_batch():
     assert files.curve_csv_text(alone.curve) == files.curve_csv_text(batch[13].curve)
 
 
-def test_masked_adam_matches_torch_adam_and_freezes_inactive_agents():
+def test_torch_baselines_masked_adam_matches_torch_adam_and_freezes_inactive_agents():
+    """The benchmark's baseline (the torch batched trainer) is still Adam."""
     torch.manual_seed(0)
     pairs = [ac_nn.init_networks(s, [8], "float64") for s in (0, 1)]
-    params = ac_nn.StackedParams(pairs, torch.float64)
-    adam = ac_nn.MaskedAdam(params, torch.full_like(params.flat, 1e-2))
+    params = ac_nn_torch.StackedParams(pairs, torch.float64)
+    adam = ac_nn_torch.MaskedAdam(params, torch.full_like(params.flat, 1e-2))
     policy, value = ac_nn.init_networks(0, [8], "float64")
     reference = torch.optim.Adam([*policy.parameters(), *value.parameters()], lr=1e-2)
     x = torch.randn(5, 1, 2, dtype=torch.float64)

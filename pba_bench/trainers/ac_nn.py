@@ -11,15 +11,18 @@ ascends delta * grad V (the paper's minus sign is a typo). A Gaussian sample is 
 bounds for the env; the log-prob uses the unclipped sample, potentials the clipped action (what
 the env runs, and what a shaping wrapper sees).
 
-Batching: every agent's parameters (policy, then value) are one row of a (N, P) tensor, viewed
-per layer; forward passes are ``baddbmm`` over the agent axis, and Adam is applied elementwise
-with per-agent learning rates and step counts, so agents stay exactly independent and a
-finished or diverged agent is simply masked out. The agents step their env's compiled twin if
-its spec has one (mountain car), else one gymnasium env each (``pba_bench.envs.vector``), and
-each agent's potentials get its own info dict. The seed fixes the initial networks
-(``torch.manual_seed``), the env (``reset(seed=seed)``, then ``reset()``) and the action noise
-(``default_rng([seed, 1])``: standard normals, or one uniform per categorical draw), identically
-for every scheme.
+Batching: every agent's parameters (policy, then value) are one row of a (N, P) array, and per
+lockstep two compiled calls do the learning for all active agents (``fused``): the forward passes,
+AC-PBA's gradients and Adam with per-agent learning rates and step counts, and the policy's
+samples. Agents stay exactly independent (a run's bytes do not depend on its batch) and a
+finished or diverged agent is simply masked out. Every sum runs in a fixed order with this
+package's own transcendentals, so the bytes do not depend on the CPU numba compiles for. The
+agents step their env's compiled twin if its spec has one (mountain car), else one gymnasium env
+each (``pba_bench.envs.vector``), and each agent's potentials get its own info dict. The seed fixes
+the initial networks (``torch.manual_seed``: PyTorch's default init), the env (``reset(seed=seed)``,
+then ``reset()``) and the action noise (``default_rng([seed, 1])``: standard normals, or one
+uniform per categorical draw), identically for every scheme. ``ac_nn_torch`` keeps the torch
+batched trainer this replaced, as the benchmark's baseline.
 
 ``train_reference`` is the plain single-agent loop over ``gymnasium.make`` with ``nn.Module``s and
 ``torch.optim.Adam``: the oracle the batched trainer is tested against.
@@ -41,6 +44,7 @@ from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
 from pba_bench.errors import BatchMismatchError
+from pba_bench.trainers import fused
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.trainers.spaces import ActionHead, action_head, observation_encoder
 
@@ -135,96 +139,6 @@ class Noise:
         return out
 
 
-class StackedParams:
-    """The parameters of N (policy, value) pairs in one flat storage, layer by layer.
-
-    Each layer's (N, in, out) weight and (N, 1, out) bias is a leaf tensor that is a view of
-    ``flat``, so autograd writes per-layer gradients while Adam updates ``flat`` in one go.
-    """
-
-    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: torch.dtype):
-        n = len(pairs)
-        blocks = []
-        for net_index in (0, 1):  # policy, then value
-            linears = [[m for m in pair[net_index] if isinstance(m, nn.Linear)] for pair in pairs]
-            for li in range(len(linears[0])):
-                w = torch.stack([lin[li].weight.detach().T for lin in linears])  # (N, in, out)
-                b = torch.stack([lin[li].bias.detach()[None, :] for lin in linears])  # (N, 1, out)
-                blocks += [w, b]
-        self.flat = torch.cat([blk.reshape(-1) for blk in blocks]).to(dtype)
-        self.leaves, offset = [], 0
-        for blk in blocks:
-            leaf = self.flat[offset:offset + blk.numel()].view(blk.shape).requires_grad_(True)
-            self.leaves.append(leaf)
-            offset += blk.numel()
-        n_policy = 2 * len([m for m in pairs[0][0] if isinstance(m, nn.Linear)])
-        self.layers = {"policy": list(zip(self.leaves[0:n_policy:2], self.leaves[1:n_policy:2])),
-                       "value": list(zip(self.leaves[n_policy::2], self.leaves[n_policy + 1::2]))}
-        # Agent of every entry of flat, and which entries belong to the policy (for learning rates).
-        self.agent_of = torch.cat([torch.arange(n).repeat_interleave(blk[0].numel()) for blk in blocks])
-        self.is_policy = torch.cat([torch.full((blk.numel(),), i < n_policy) for i, blk in enumerate(blocks)])
-
-    def forward(self, net: str, x: torch.Tensor) -> torch.Tensor:
-        """x: (N, R, in) -> (N, R, out) through every agent's own MLP."""
-        layers = self.layers[net]
-        for li, (w, b) in enumerate(layers):
-            x = torch.baddbmm(b, x, w)
-            if li < len(layers) - 1:
-                x = torch.tanh(x)
-        return x
-
-    def flat_grad(self) -> torch.Tensor:
-        return torch.cat([leaf.grad.reshape(-1) for leaf in self.leaves])
-
-    def zero_grad(self) -> None:
-        for leaf in self.leaves:
-            leaf.grad = None
-
-
-@numba.njit(cache=True, error_model="numpy")  # no ZeroDivisionError branch: the loop vectorises
-def _adam_kernel(p, g, m, v, lr, one_minus_b1, b2, one_minus_b2, eps, inv_bc1, bc2_sqrt):
-    # Branch-free and in the parameters' own precision, so that LLVM vectorises it (exact IEEE
-    # vector sqrt and division: the same results as scalar code); an inactive agent's lr is 0.
-    for k in range(p.size):
-        mk = m[k] + one_minus_b1 * (g[k] - m[k])
-        vk = b2 * v[k] + one_minus_b2 * g[k] * g[k]
-        m[k] = mk
-        v[k] = vk
-        p[k] -= (lr[k] * inv_bc1) * mk / (math.sqrt(vk) / bc2_sqrt + eps)
-
-
-class MaskedAdam:
-    """torch.optim.Adam's update, applied elementwise to the flat parameter storage in one compiled
-    pass, with a learning rate per entry; ``step(active)`` leaves inactive agents' parameters as
-    they are (torch's Adam would keep moving them on momentum, and has one lr per tensor).
-
-    Agents only ever leave the active set, so every active agent has taken the same number of
-    steps and the bias corrections are shared scalars.
-    """
-
-    def __init__(self, params: StackedParams, lr: torch.Tensor, betas=(0.9, 0.999), eps=1e-8):
-        self.params, (self.b1, self.b2), self.eps = params, betas, eps
-        self.lr = lr.numpy()
-        self.dtype = self.lr.dtype.type
-        self.m = np.zeros_like(self.lr)
-        self.v = np.zeros_like(self.lr)
-        self.agent_of = params.agent_of.numpy()
-        self.t = 0
-        self._lr_for = None
-        self._lr_active = self.lr
-
-    @torch.no_grad()
-    def step(self, active: np.ndarray) -> None:
-        self.t += 1
-        if self._lr_for is None or not np.array_equal(self._lr_for, active):
-            self._lr_for = active.copy()
-            self._lr_active = np.where(active[self.agent_of], self.lr, 0).astype(self.lr.dtype)
-        f = self.dtype
-        _adam_kernel(self.params.flat.numpy(), self.params.flat_grad().numpy(), self.m, self.v,
-                     self._lr_active, f(1 - self.b1), f(self.b2), f(1 - self.b2), f(self.eps),
-                     f(1 / (1 - self.b1 ** self.t)), f(math.sqrt(1 - self.b2 ** self.t)))
-
-
 def log_prob(head: ActionHead, out: torch.Tensor, action: torch.Tensor) -> torch.Tensor:
     """log pi(action) per row of policy outputs ``out`` (k, width): a diagonal Gaussian's, summed over
     its dimensions, or a categorical's."""
@@ -247,20 +161,6 @@ def sample(head: ActionHead, out: torch.Tensor, noise: np.ndarray) -> torch.Tens
     return mean + std * torch.from_numpy(np.asarray(noise)).to(out.dtype)
 
 
-def _policy_out(params: StackedParams, x: np.ndarray, dtype) -> torch.Tensor:
-    """Every agent's policy outputs at encoded observations ``x`` (N, width)."""
-    return params.forward("policy", torch.from_numpy(x).to(dtype)[:, None, :])[:, 0, :]
-
-
-def _sample(head: ActionHead, out: torch.Tensor, noise: Noise, agents: np.ndarray) -> torch.Tensor:
-    """Samples for ``agents`` (one noise draw each); 0 for the others."""
-    shape = (out.shape[0],) if head.kind == "categorical" else (out.shape[0], head.n)
-    result = torch.zeros(shape, dtype=torch.int64 if head.kind == "categorical" else out.dtype)
-    if agents.size:
-        result[agents] = sample(head, out[agents], noise.draw(agents))
-    return result
-
-
 def _env_batch(env, seeds: list[int], head: ActionHead):
     env_spec = registry.spec(env.name)
     if env_spec.batched_twin is not None:
@@ -275,13 +175,56 @@ def _layout(env):
     return encode, width, action_head(act_space)
 
 
+class FusedNets:
+    """Every agent's (policy, value) parameters as row i of one (N, P) array, in ``fused``'s layout:
+    the policy's layers, then the value's, each a weight (in, out) row-major then a bias."""
+
+    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: str):
+        rows = []
+        for policy, value in pairs:
+            parts = []
+            for net in (policy, value):
+                for lin in (m for m in net if isinstance(m, nn.Linear)):
+                    parts += [lin.weight.detach().T.reshape(-1), lin.bias.detach()]
+            rows.append(torch.cat(parts).to(DTYPES[dtype]).numpy())
+        self.p = np.ascontiguousarray(np.stack(rows))
+        policy, value = pairs[0]
+        self.policy_sizes = self._sizes(policy)
+        self.value_sizes = self._sizes(value)
+        self.pi_w, self.pi_b, self.n_policy = self._offsets(self.policy_sizes, 0)
+        self.v_w, self.v_b, end = self._offsets(self.value_sizes, self.n_policy)
+        assert end == self.p.shape[1]
+        self.width = int(max(self.policy_sizes.max(), self.value_sizes.max()))
+        self.layers = len(self.policy_sizes)
+
+    @staticmethod
+    def _sizes(net: nn.Sequential) -> np.ndarray:
+        linears = [m for m in net if isinstance(m, nn.Linear)]
+        return np.array([linears[0].in_features, *(lin.out_features for lin in linears)], dtype=np.int64)
+
+    @staticmethod
+    def _offsets(sizes: np.ndarray, start: int) -> tuple[np.ndarray, np.ndarray, int]:
+        w_off, b_off, at = [], [], start
+        for fin, fout in zip(sizes[:-1], sizes[1:]):
+            w_off.append(at)
+            b_off.append(at + fin * fout)
+            at += fin * fout + fout
+        return np.array(w_off, np.int64), np.array(b_off, np.int64), at
+
+    def flat(self, i: int) -> np.ndarray:
+        """Agent i's parameters, in the layout above."""
+        return self.p[i].copy()
+
+
 def train_batch(env, members: list[Member], episodes: int,
                 on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
 
     Members share ``hidden`` and ``dtype`` (``BatchMismatchError`` naming the key otherwise); each
-    has its own seed, scheme, learning rates and gamma. A member whose TD error, log-prob or
-    parameters turn non-finite stops with status ``diverged``.
+    has its own seed, scheme, learning rates and gamma. Per lockstep the learning happens in two
+    compiled calls (``fused.update`` for every active agent, ``fused.sample`` for the actions);
+    Python steps the env and evaluates potentials. A member whose loss term turns non-finite
+    stops with status ``diverged``; its parameters keep their last finite values.
     """
     n = len(members)
     algo0 = members[0].algo
@@ -291,23 +234,40 @@ def train_batch(env, members: list[Member], episodes: int,
         if any(v != values[0] for v in values):
             raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
                                      f"but they have {sorted(set(map(str, values)))}")
-    dtype = DTYPES[algo0.dtype]
     encode, obs_width, head = _layout(env)
-    params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
-                            for m in members], dtype)
-    lr_actor = torch.tensor([m.algo.lr_actor for m in members], dtype=dtype)
-    lr_critic = torch.tensor([m.algo.lr_critic for m in members], dtype=dtype)
-    lr = torch.where(params.is_policy, lr_actor[params.agent_of], lr_critic[params.agent_of])
-    adam = MaskedAdam(params, lr)
-    gamma = torch.tensor([m.algo.gamma for m in members], dtype=dtype)
+    nets = FusedNets([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
+                      for m in members], algo0.dtype)
+    p = nets.p
+    adam_m, adam_v = np.zeros_like(p), np.zeros_like(p)
+    dt = p.dtype.type  # Adam's arithmetic runs in the parameters' dtype
+    lr_actor = np.array([m.algo.lr_actor for m in members], dtype=p.dtype)
+    lr_critic = np.array([m.algo.lr_critic for m in members], dtype=p.dtype)
+    gamma = np.array([m.algo.gamma for m in members], dtype=np.float64)
     schemes = [potentials.as_scheme(m.scheme, env) for m in members]
-    codes = np.array([shaping.scheme_id(sc.name) for sc in schemes])
+    codes = np.array([shaping.scheme_id(sc.name) for sc in schemes], dtype=np.int64)
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
     envs = _env_batch(env, [m.seed for m in members], head)
     stats = registry.spec(env.name).episode_stats(n)
     noise = Noise([m.seed for m in members], head)
+    kind = fused.GAUSSIAN if head.kind == "gaussian" else fused.CATEGORICAL
+    cols = head.n if head.kind == "gaussian" else 1
+    acts, acts2 = np.zeros((n, nets.layers, nets.width), p.dtype), np.zeros((n, nets.layers, nets.width), p.dtype)
+    g, spare = np.zeros((n, nets.width), p.dtype), np.zeros((n, 2, nets.width), p.dtype)
+    grad, shaped, diverged = np.zeros_like(p), np.zeros(n), np.zeros(n, dtype=np.bool_)
     everyone = np.arange(n)
+
+    policy_acts = np.zeros_like(acts)  # the policy's activations where each agent's action was drawn
+
+    def draw(x: np.ndarray, agents: np.ndarray, into: np.ndarray) -> np.ndarray:
+        out = np.zeros((n, cols))
+        if agents.size:
+            eps = noise.draw(agents).reshape(agents.size, cols)
+            fused.sample(p, nets.pi_w, nets.pi_b, nets.policy_sizes, kind, head.n, x, agents, eps, into, out)
+        return out
+
+    def env_actions(sampled: np.ndarray) -> np.ndarray:
+        return head.env_actions(sampled if head.kind == "gaussian" else sampled[:, 0])
 
     active = np.ones(n, dtype=bool)
     status = ["ok"] * n
@@ -317,62 +277,41 @@ def train_batch(env, members: list[Member], episodes: int,
     envs.reset(everyone)
     obs = envs.observe()
     x = encode(obs)
-    # The policy at the current state, with its graph: used to sample a_t now and, with the same
-    # parameters, for a_t's log-prob in the update (no update happens in between).
-    out = _policy_out(params, x, dtype)
-    action = _sample(head, out, noise, everyone)
-    phi_prev = torch.zeros(n, dtype=dtype)
-    reported = 0
+    action = draw(x, everyone, policy_acts)
+    cached = np.ones(n, dtype=bool)  # policy_acts[i] is the policy at agent i's s, with today's parameters
+    phi_prev = np.zeros(n)
+    reported, steps = 0, 0
+    b1, b2, eps_adam = 0.9, 0.999, 1e-8
 
     while active.any():
-        act_idx = np.flatnonzero(active)
-        env_action = head.env_actions(action.numpy())
+        env_action = env_actions(action)
         infos = None if envs.infos is None else list(envs.infos)
         obs2, reward, term, trunc = envs.step(env_action, active)
         infos2 = None if envs.infos is None else list(envs.infos)
         x2 = encode(obs2)
         # Look-ahead: draw a' ~ pi(.|s') before the update; never at termination.
-        pre = np.flatnonzero(active & ahead & ~term)
-        next_action = torch.zeros_like(action)
-        if pre.size:
-            with torch.no_grad():
-                next_action = _sample(head, _policy_out(params, x2, dtype), noise, pre)
+        next_action = draw(x2, np.flatnonzero(active & ahead & ~term), acts)
 
         alive = active & ~term
         seen_action = head.for_potentials(env_action)
-        seen_next = head.for_potentials(head.env_actions(next_action.numpy()))
+        seen_next = head.for_potentials(env_actions(next_action))
         phi_s = _evaluate(state_groups, active, obs, None, infos)
         phi_next = _evaluate(state_groups, alive, obs2, None, infos2)
         phi_sa = _evaluate(action_groups, active, obs, seen_action, infos)
         phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, seen_next, infos2)
-        xs = torch.from_numpy(np.stack([x, x2], axis=1)).to(dtype)  # (N, 2 rows: s, s', width)
-        values = params.forward("value", xs)[:, :, 0]
-        logp = log_prob(head, out, action)
-        t = lambda a: torch.from_numpy(np.asarray(a, np.float64)).to(dtype)  # noqa: E731
-        args = (t(reward), gamma, t(term), t(phi_s), t(phi_next), t(phi_sa), t(phi_next_sa), phi_prev,
-                values[:, 0].detach(), values[:, 1].detach())
-        shaped = torch.zeros(n, dtype=dtype)
-        delta = torch.zeros(n, dtype=dtype)
-        target = torch.zeros(n, dtype=dtype)
-        for code in np.unique(codes[act_idx]):
-            sel = torch.from_numpy(codes == code)
-            s_c, d_c, t_c = shaping.shaped_td.py_func(int(code), *args)
-            shaped, delta, target = (torch.where(sel, s_c, shaped), torch.where(sel, d_c, delta),
-                                     torch.where(sel, t_c, target))
-        per_agent = delta * values[:, 0] + target * logp
-        # A non-finite loss term marks the agent diverged; its update is never applied.
-        bad = active & ~torch.isfinite(per_agent.detach()).numpy()
-        for i in np.flatnonzero(bad):
+        steps += 1  # Adam's step count: every active agent has taken the same number
+        diverged[:] = False
+        fused.update(p, adam_m, adam_v, nets.n_policy, nets.pi_w, nets.pi_b, nets.policy_sizes, nets.v_w, nets.v_b,
+                     nets.value_sizes, kind, head.n, x, x2, action, reward, term, phi_s, phi_next, phi_sa,
+                     phi_next_sa, phi_prev, codes, gamma, lr_actor, lr_critic, active, dt(1 - b1), dt(b2), dt(1 - b2),
+                     dt(eps_adam), dt(1 / (1 - b1 ** steps)), dt(math.sqrt(1 - b2 ** steps)), acts, acts2, policy_acts,
+                     cached, g, spare, grad, shaped, diverged)
+        for i in np.flatnonzero(diverged):
             status[i] = "diverged"
-        active &= ~bad
-        live = torch.from_numpy(active)
-        loss = -torch.where(live, per_agent, torch.zeros_like(per_agent)).sum()
-        params.zero_grad()
-        loss.backward()
-        adam.step(active)
+        active &= ~diverged
 
         ep_ret += np.where(active, reward, 0.0)
-        ep_shaped += np.where(active, shaped.detach().numpy(), 0.0)
+        ep_shaped += np.where(active, shaped, 0.0)
         stats.step(obs2, env_action, active)
         ended = np.flatnonzero(active & (term | trunc))
         for i in ended:
@@ -391,11 +330,9 @@ def train_batch(env, members: list[Member], episodes: int,
         obs = envs.observe()
         x = encode(obs)
         post = active & (~ahead | restarted)
-        out = _policy_out(params, x, dtype)  # after the update: a_{t+1} and its log-prob
-        fresh_action = _sample(head, out, noise, np.flatnonzero(post))
-        mask = torch.from_numpy(post) if head.kind == "categorical" else torch.from_numpy(post)[:, None]
-        action = torch.where(mask, fresh_action, next_action)
-        phi_prev = t(np.where(restarted, 0.0, phi_sa))
+        action = np.where(post[:, None], draw(x, np.flatnonzero(post), policy_acts), next_action)  # after the update
+        cached = post  # look-ahead's a' was drawn before the update: its activations are stale
+        phi_prev = np.where(restarted, 0.0, phi_sa)
         if on_progress is not None and int(done_episodes.min()) > reported:
             reported = int(done_episodes.min())
             on_progress(reported)
@@ -406,9 +343,8 @@ def train_batch(env, members: list[Member], episodes: int,
     for i, c in enumerate(curves):
         curve = curve_arrays(c)
         results.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=status[i],
-                                 params={"flat": params.flat[params.agent_of == i].clone()}))
+                                 params={"flat": nets.flat(i)}))
     return results
-
 
 def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None) -> RunResult:

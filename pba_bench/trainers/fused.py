@@ -1,0 +1,343 @@
+"""The fused step of neural AC-PBA: for every active agent, in one compiled call, the value at s and
+s', AC-PBA's TD error and actor target (``shaping.shaped_td``), the gradients of its loss through
+both MLPs, and Adam with the agent's own learning rates; and, in another, the policy's samples.
+
+Why compiled by hand: the torch batched trainer spent its time in Python and in per-op overhead
+(dozens of small tensor ops per lockstep), and torch's float32 GEMM takes CPU-specific MKL paths,
+so its curves differed in the 7th digit on another CPU. Here every sum runs in a fixed order, no
+fastmath (so no reassociation or FMA contraction), and tanh, exp and log are this module's own,
+built from +, -, *, / and exact scaling by powers of two (glibc's libm picks FMA variants by CPU
+at load time). The layers, their gradients and Adam run in the parameters' dtype (float32 by
+default: 8 lanes per AVX2 vector); the transcendentals and the per-agent scalars (TD error, the
+policy head) in float64.
+
+Layout: agent i's parameters are row i of a (N, P) array: the policy's layers, then the value's;
+each layer its weight (in, out) row-major, then its bias. ``Net`` holds the offsets.
+Agents are independent, so ``prange`` over them changes no bit.
+"""
+
+from __future__ import annotations
+
+import math
+
+import numba
+import numpy as np
+from numba import prange
+
+from pba_bench import shaping
+
+LN2_HI = 6.93147180369123816490e-01
+LN2_LO = 1.90821492927058770002e-10
+INV_LN2 = 1.44269504088896338700e00
+SQRT_HALF = 0.70710678118654752440
+HALF_LOG_2PI = 0.91893853320467274178  # log(sqrt(2 pi)), as torch's Normal.log_prob subtracts
+SIGMA_FLOOR = 1e-5
+SOFTPLUS_THRESHOLD = 20.0  # torch's softplus: x itself above it
+GAUSSIAN, CATEGORICAL = 0, 1
+
+
+# Exact powers of two for exp_'s scaling (2**-1075 rounds to 0): a table lookup, where ldexp is a
+# library call that keeps a loop from vectorising.
+POW2_BIAS = 1075
+POW2 = np.array([math.ldexp(1.0, k) for k in range(-POW2_BIAS, 1024)])
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def exp_(x):
+    """e**x to a few ulp: Cody-Waite reduction by ln 2, a degree-13 Taylor polynomial, exact scaling.
+    Above 709 it returns inf (e**709.78 is the largest double; nothing here gets near)."""
+    if x != x:
+        return x
+    if x > 709.0:
+        return math.inf
+    if x < -745.0:
+        return 0.0
+    t = x * INV_LN2 + 0.5
+    k = int(t)  # toward zero, then down: floor without a library call
+    if k > t:
+        k -= 1
+    r = (x - k * LN2_HI) - k * LN2_LO
+    s = 1.0 + r * (1.0 / 13.0)
+    s = 1.0 + r * (1.0 / 12.0) * s
+    s = 1.0 + r * (1.0 / 11.0) * s
+    s = 1.0 + r * (1.0 / 10.0) * s
+    s = 1.0 + r * (1.0 / 9.0) * s
+    s = 1.0 + r * (1.0 / 8.0) * s
+    s = 1.0 + r * (1.0 / 7.0) * s
+    s = 1.0 + r * (1.0 / 6.0) * s
+    s = 1.0 + r * (1.0 / 5.0) * s
+    s = 1.0 + r * (1.0 / 4.0) * s
+    s = 1.0 + r * (1.0 / 3.0) * s
+    s = 1.0 + r * 0.5 * s
+    s = 1.0 + r * s
+    return s * POW2[k + POW2_BIAS]
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def log_(x):
+    """Natural log to a few ulp: x = m 2**e with m in [sqrt(1/2), sqrt(2)), the atanh series of m."""
+    if x != x or x < 0.0:
+        return math.nan
+    if x == 0.0:
+        return -math.inf
+    if x == math.inf:
+        return x
+    m, e = math.frexp(x)
+    if m < SQRT_HALF:
+        m *= 2.0
+        e -= 1
+    s = (m - 1.0) / (m + 1.0)
+    z = s * s
+    p = 1.0 / 21.0
+    p = 1.0 / 19.0 + z * p
+    p = 1.0 / 17.0 + z * p
+    p = 1.0 / 15.0 + z * p
+    p = 1.0 / 13.0 + z * p
+    p = 1.0 / 11.0 + z * p
+    p = 1.0 / 9.0 + z * p
+    p = 1.0 / 7.0 + z * p
+    p = 1.0 / 5.0 + z * p
+    p = 1.0 / 3.0 + z * p
+    p = 1.0 + z * p
+    return e * LN2_HI + (2.0 * s * p + e * LN2_LO)
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def tanh_(x):
+    """tanh(x) = sign(x) t to a few ulp, with no branch, so that a loop over a layer vectorises (a
+    third of a step's time went to a branchy scalar tanh). Both forms are computed and one selected:
+    t = -m / (2 + m), m = expm1(-2|x|) by its Taylor series, below |x| = 1/2 (no cancellation);
+    else t = (1 - u) / (1 + u), u = exp(-2|x|) as in exp_ with 2**k from the table (|x| clamped to
+    22, where t rounds to 1). NaN stays NaN: the clamp and the table index leave it alone."""
+    a = abs(x)
+    y = -2.0 * a
+    m = 1.0 + y * (1.0 / 18.0)
+    m = 1.0 + y * (1.0 / 17.0) * m
+    m = 1.0 + y * (1.0 / 16.0) * m
+    m = 1.0 + y * (1.0 / 15.0) * m
+    m = 1.0 + y * (1.0 / 14.0) * m
+    m = 1.0 + y * (1.0 / 13.0) * m
+    m = 1.0 + y * (1.0 / 12.0) * m
+    m = 1.0 + y * (1.0 / 11.0) * m
+    m = 1.0 + y * (1.0 / 10.0) * m
+    m = 1.0 + y * (1.0 / 9.0) * m
+    m = 1.0 + y * (1.0 / 8.0) * m
+    m = 1.0 + y * (1.0 / 7.0) * m
+    m = 1.0 + y * (1.0 / 6.0) * m
+    m = 1.0 + y * (1.0 / 5.0) * m
+    m = 1.0 + y * (1.0 / 4.0) * m
+    m = 1.0 + y * (1.0 / 3.0) * m
+    m = 1.0 + y * 0.5 * m
+    m = y * m
+    small = -m / (2.0 + m)
+    z = -44.0 if y < -44.0 else y
+    t = z * INV_LN2 - 0.5  # z <= 0: k = round(z / ln 2) by truncation toward zero of t
+    k = int(t)
+    k = -64 if k < -64 else k
+    k = 0 if k > 0 else k
+    r = (z - k * LN2_HI) - k * LN2_LO
+    e = 1.0 + r * (1.0 / 13.0)
+    e = 1.0 + r * (1.0 / 12.0) * e
+    e = 1.0 + r * (1.0 / 11.0) * e
+    e = 1.0 + r * (1.0 / 10.0) * e
+    e = 1.0 + r * (1.0 / 9.0) * e
+    e = 1.0 + r * (1.0 / 8.0) * e
+    e = 1.0 + r * (1.0 / 7.0) * e
+    e = 1.0 + r * (1.0 / 6.0) * e
+    e = 1.0 + r * (1.0 / 5.0) * e
+    e = 1.0 + r * (1.0 / 4.0) * e
+    e = 1.0 + r * (1.0 / 3.0) * e
+    e = 1.0 + r * 0.5 * e
+    e = 1.0 + r * e
+    u = e * POW2[k + POW2_BIAS]
+    large = (1.0 - u) / (1.0 + u)
+    t = small if a < 0.5 else large
+    return t if x >= 0.0 else -t
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def softplus_(x):
+    """torch's softplus (beta 1, threshold 20): x above the threshold, log1p(exp(x)) below."""
+    if x > SOFTPLUS_THRESHOLD:
+        return x
+    z = exp_(x)
+    w = 1.0 + z
+    return z if w == 1.0 else log_(w) * z / (w - 1.0)  # log1p by Goldberg's correction
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def softplus_grad_(x):
+    """d softplus / dx as torch computes it: 1 above the threshold, e**x / (e**x + 1) below."""
+    if x > SOFTPLUS_THRESHOLD:
+        return 1.0
+    z = exp_(x)
+    return z / (z + 1.0)
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _forward(w, w_off, b_off, sizes, acts):
+    """One MLP (parameters ``w``, one agent's row) at acts[0, :sizes[0]]: acts[l + 1] = tanh(acts[l] @ W_l
+    + b_l), the last layer linear. Each output sums its terms in input order (vectorised across outputs)."""
+    layers = sizes.shape[0] - 1
+    for li in range(layers):
+        fin, fout = sizes[li], sizes[li + 1]
+        w0, b0 = w_off[li], b_off[li]
+        # slices, not offsets into w: LLVM vectorises loops over a slice's own indices
+        y, bias = acts[li + 1, :fout], w[b0:b0 + fout]
+        for j in range(fout):
+            y[j] = bias[j]
+        for k in range(fin):
+            xk = acts[li, k]
+            row = w[w0 + k * fout:w0 + (k + 1) * fout]
+            for j in range(fout):
+                y[j] += xk * row[j]
+        if li < layers - 1:
+            for j in range(fout):
+                y[j] = tanh_(y[j])
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _backward(w, w_off, b_off, sizes, acts, g, spare, grad):
+    """Write dL/dparams of one MLP into ``grad`` (one agent's row; each entry written once) given
+    g = dL/d(output) of the MLP whose activations are ``acts`` (``spare``: scratch as wide as the
+    widest layer; g is overwritten)."""
+    layers = sizes.shape[0] - 1
+    for li in range(layers - 1, -1, -1):
+        fin, fout = sizes[li], sizes[li + 1]
+        w0, b0 = w_off[li], b_off[li]
+        gl, grad_bias = g[:fout], grad[b0:b0 + fout]
+        for j in range(fout):
+            grad_bias[j] = gl[j]
+        for k in range(fin):
+            xk = acts[li, k]
+            grad_row = grad[w0 + k * fout:w0 + (k + 1) * fout]
+            for j in range(fout):
+                grad_row[j] = xk * gl[j]
+        if li > 0:
+            # dL/d(input k) = sum over j of W[k, j] g[j], summed in j order; j outermost keeps the
+            # fin sums independent (no add-latency chain) without changing their order
+            s = spare[:fin]
+            for k in range(fin):
+                s[k] = 0
+            for j in range(fout):
+                gj = gl[j]
+                column = w[w0 + j:w0 + fin * fout:fout]
+                for k in range(fin):
+                    s[k] += column[k] * gj
+            for k in range(fin):
+                h = acts[li, k]
+                g[k] = s[k] - s[k] * h * h  # s (1 - h**2), without a float64 literal
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _head(out, kind, n, action, dlp):
+    """log pi(action) from the policy's outputs, and d log pi / d outputs into ``dlp``."""
+    if kind == GAUSSIAN:
+        lp = 0.0
+        for d in range(n):
+            mu, rho = out[d], out[n + d]
+            sigma = softplus_(rho) + SIGMA_FLOOR
+            z = action[d] - mu
+            lp += -(z * z) / (2.0 * sigma * sigma) - log_(sigma) - HALF_LOG_2PI
+            dlp[d] = z / (sigma * sigma)
+            dlp[n + d] = (z * z / (sigma * sigma * sigma) - 1.0 / sigma) * softplus_grad_(rho)
+        return lp
+    a = int(action[0])
+    m = out[0]
+    for j in range(1, n):
+        if out[j] > m:
+            m = out[j]
+    total = 0.0
+    for j in range(n):
+        dlp[j] = exp_(out[j] - m)
+        total += dlp[j]
+    for j in range(n):
+        dlp[j] = -dlp[j] / total
+    dlp[a] += 1.0
+    return out[a] - m - log_(total)
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def update(p, m, v, n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_act, x, x2, action, reward,
+           terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev, codes, gamma, lr_actor, lr_critic, active,
+           one_minus_b1, b2, one_minus_b2, eps, inv_bc1, bc2_sqrt, acts, acts2, policy_acts, cached, g, spare, grad,
+           shaped, diverged):
+    """One AC-PBA update of every active agent, in place; ``shaped[i]`` = r + F, ``diverged[i]`` set
+    (and the update skipped) when the agent's loss term is not finite. ``policy_acts[i]`` holds the
+    policy's activations at s when ``cached[i]`` (``sample`` computed them with these parameters)."""
+    n_agents = p.shape[0]
+    width = x.shape[1]
+    for i in prange(n_agents):
+        if not active[i]:
+            continue
+        for k in range(width):
+            acts[i, 0, k] = x[i, k]
+            acts2[i, 0, k] = x2[i, k]
+        w = p[i]
+        _forward(w, v_w, v_b, v_sizes, acts[i])
+        v_s = acts[i, v_sizes.shape[0] - 1, 0]
+        _forward(w, v_w, v_b, v_sizes, acts2[i])
+        v_next = acts2[i, v_sizes.shape[0] - 1, 0]
+        sh, delta, target = shaping.shaped_td(codes[i], reward[i], gamma[i], terminated[i], phi_s[i], phi_next[i],
+                                              phi_sa[i], phi_next_sa[i], phi_prev[i], v_s, v_next)
+        shaped[i] = sh
+        pa = policy_acts[i]
+        if not cached[i]:  # the value's activations at s' are no longer needed: acts2 takes the policy's
+            pa = acts2[i]
+            for k in range(width):
+                pa[0, k] = x[i, k]
+            _forward(w, pi_w, pi_b, pi_sizes, pa)
+        out = pa[pi_sizes.shape[0] - 1]
+        lp = _head(out, kind, n_act, action[i], spare[i, 1])
+        term = delta * v_s + target * lp
+        if not (term - term == 0.0):  # nan or inf
+            diverged[i] = True
+            continue
+        gr, mi, vi = grad[i], m[i], v[i]
+        for j in range(pi_sizes[pi_sizes.shape[0] - 1]):
+            g[i, j] = -target * spare[i, 1, j]
+        _backward(w, pi_w, pi_b, pi_sizes, pa, g[i], spare[i, 0], gr)
+        g[i, 0] = -delta
+        _backward(w, v_w, v_b, v_sizes, acts[i], g[i], spare[i, 0], gr)
+        step_actor, step_critic = lr_actor[i] * inv_bc1, lr_critic[i] * inv_bc1
+        for k in range(gr.shape[0]):
+            gk = gr[k]
+            mk = mi[k] + one_minus_b1 * (gk - mi[k])
+            vk = b2 * vi[k] + one_minus_b2 * gk * gk
+            mi[k] = mk
+            vi[k] = vk
+            step = step_actor if k < n_policy else step_critic
+            w[k] = w[k] - step * mk / (math.sqrt(vk) / bc2_sqrt + eps)
+
+
+@numba.njit(cache=True, parallel=True, error_model="numpy")
+def sample(p, pi_w, pi_b, pi_sizes, kind, n_act, x, agents, noise, acts, out_action):
+    """Policy samples for ``agents`` at encoded observations ``x``: mean + std * noise (n_act normals
+    per agent) or the categorical's inverse CDF at one uniform; ``out_action[i]`` set for those
+    agents, and their policy activations left in ``acts[i]``."""
+    width = x.shape[1]
+    for t in prange(agents.shape[0]):
+        i = agents[t]
+        for k in range(width):
+            acts[i, 0, k] = x[i, k]
+        _forward(p[i], pi_w, pi_b, pi_sizes, acts[i])
+        out = acts[i, pi_sizes.shape[0] - 1]
+        if kind == GAUSSIAN:
+            for d in range(n_act):
+                out_action[i, d] = out[d] + (softplus_(out[n_act + d]) + SIGMA_FLOOR) * noise[t, d]
+        else:
+            m = out[0]
+            for j in range(1, n_act):
+                if out[j] > m:
+                    m = out[j]
+            total = 0.0
+            for j in range(n_act):
+                total += exp_(out[j] - m)
+            c = 0.0
+            a = n_act - 1
+            for j in range(n_act - 1):
+                c += exp_(out[j] - m) / total
+                if noise[t, 0] < c:
+                    a = j
+                    break
+            out_action[i, 0] = a

@@ -1,0 +1,115 @@
+"""The fused kernel: its own transcendentals are accurate, one update equals torch autograd + Adam in
+float64, and its bytes do not depend on the CPU numba compiles for."""
+
+import json
+import math
+import os
+import subprocess
+import sys
+
+import numpy as np
+import pytest
+import torch
+
+from pba_bench import shaping
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers import ac_nn, fused
+from pba_bench.trainers.spaces import ActionHead
+
+
+def ulps(a: float, b: float) -> float:
+    return abs(a - b) / np.spacing(abs(b)) if b else abs(a)
+
+
+@pytest.mark.parametrize("fn, ref, xs", [
+    (fused.exp_, math.exp, np.r_[np.linspace(-740, 700, 3001), np.linspace(-1, 1, 2001), 0.0]),
+    (fused.log_, math.log, np.r_[np.geomspace(1e-300, 1e300, 3001), np.linspace(0.5, 2, 2001)]),
+    (fused.tanh_, math.tanh, np.r_[np.linspace(-25, 25, 5001), np.geomspace(1e-12, 1, 500)]),
+])
+def test_own_transcendentals_are_within_a_few_ulp(fn, ref, xs):
+    worst = max(ulps(fn(float(x)), ref(float(x))) for x in xs)
+    assert worst <= 4, worst
+
+
+def test_own_transcendentals_at_the_edges():
+    assert fused.exp_(-800.0) == 0.0 and fused.exp_(800.0) == math.inf and math.isnan(fused.exp_(math.nan))
+    assert fused.log_(0.0) == -math.inf and math.isnan(fused.log_(-1.0)) and fused.log_(math.inf) == math.inf
+    assert fused.tanh_(30.0) == 1.0 and fused.tanh_(-30.0) == -1.0 and fused.tanh_(1e-10) == 1e-10
+    for x in (-30.0, -1.0, 0.0, 3.0, 19.9, 20.1, 50.0):  # torch's softplus and its gradient
+        t = torch.tensor(x, dtype=torch.float64, requires_grad=True)
+        y = torch.nn.functional.softplus(t)
+        y.backward()
+        assert ulps(fused.softplus_(x), float(y.detach())) <= 4 and ulps(fused.softplus_grad_(x), float(t.grad)) <= 4
+
+
+HEADS = {"gaussian": (3, ActionHead("gaussian", 2, (2,), np.full(2, -1.0), np.full(2, 1.0), np.float32)),
+         "categorical": (4, ActionHead("categorical", 3))}
+
+
+@pytest.mark.parametrize("head_name", list(HEADS))
+@pytest.mark.parametrize("scheme", shaping.SCHEMES)
+def test_one_update_equals_torch_autograd_and_adam(head_name, scheme):
+    """Same parameters, inputs and potentials: after each of three updates every parameter of the
+    fused kernel is within 1e-10 of torch's (nn.Modules, autograd, torch.optim.Adam), float64."""
+    obs_width, head = HEADS[head_name]
+    n, seed, rng = 3, 11, np.random.default_rng(5)
+    pairs = [ac_nn.init_networks(seed + i, [16, 8], "float64", obs_width, head.width) for i in range(n)]
+    nets = ac_nn.FusedNets(pairs, "float64")
+    p, m, v = nets.p, np.zeros_like(nets.p), np.zeros_like(nets.p)
+    lr_actor, lr_critic, gamma = np.array([1e-2, 3e-3, 1e-3]), np.array([5e-3, 1e-2, 2e-3]), np.array([0.99, 0.9, 1.0])
+    optimizers = [(torch.optim.Adam(pi.parameters(), lr=lr_actor[i]), torch.optim.Adam(val.parameters(), lr=lr_critic[i]))
+                  for i, (pi, val) in enumerate(pairs)]
+    codes = np.full(n, shaping.scheme_id(scheme), np.int64)
+    acts, acts2 = np.zeros((n, nets.layers, nets.width)), np.zeros((n, nets.layers, nets.width))
+    g, spare, grad = np.zeros((n, nets.width)), np.zeros((n, 2, nets.width)), np.zeros_like(p)
+    for step in range(1, 4):
+        x, x2 = rng.uniform(-1, 1, (n, obs_width)), rng.uniform(-1, 1, (n, obs_width))
+        action = rng.normal(size=(n, head.n)) if head.kind == "gaussian" else rng.integers(0, head.n, (n, 1)).astype(float)
+        reward, term = rng.normal(size=n), np.array([False, step == 2, False])
+        phis = [rng.normal(size=n) for _ in range(5)]
+        shaped, diverged = np.zeros(n), np.zeros(n, dtype=bool)
+        fused.update(p, m, v, nets.n_policy, nets.pi_w, nets.pi_b, nets.policy_sizes, nets.v_w, nets.v_b,
+                     nets.value_sizes, 0 if head.kind == "gaussian" else 1, head.n, x, x2, action, reward, term, *phis,
+                     codes, gamma, lr_actor, lr_critic, np.ones(n, dtype=bool), 0.1, 0.999, 0.001, 1e-8,
+                     1 / (1 - 0.9 ** step), math.sqrt(1 - 0.999 ** step), acts, acts2, np.zeros_like(acts),
+                     np.zeros(n, dtype=bool), g, spare, grad, shaped, diverged)
+        for i, (policy, value) in enumerate(pairs):
+            xs = torch.tensor(np.stack([x[i], x2[i]]))
+            vals = value(xs)[:, 0]
+            a = torch.tensor(action[i] if head.kind == "gaussian" else int(action[i, 0]))
+            logp = ac_nn.log_prob(head, policy(xs[0]), a)
+            sh, delta, target = shaping.shaped_td.py_func(int(codes[i]), reward[i], gamma[i], float(term[i]),
+                                                          *(ph[i] for ph in phis), vals[0].detach(), vals[1].detach())
+            for opt in optimizers[i]:
+                opt.zero_grad()
+            (-(delta * vals[0]) - target * logp).backward()
+            for opt in optimizers[i]:
+                opt.step()
+            assert abs(float(sh) - shaped[i]) < 1e-12 and not diverged[i]
+            expected = ac_nn.FusedNets([(policy, value)], "float64").p[0]
+            assert np.abs(p[i] - expected).max() <= 1e-10, (step, i, np.abs(p[i] - expected).max())
+
+
+SCRIPT = """
+import json, sys
+from pba_bench import files
+from pba_bench.config import AcNNConfig
+from pba_bench.envs.mountain_car import MountainCarConfig
+from pba_bench.trainers import ac_nn
+algo = AcNNConfig(lr_actor=1e-3)
+members = [ac_nn.Member(s, algo, i) for i, s in enumerate(["none", "pbrs", "ahead", "back"])]
+results = ac_nn.train_batch(MountainCarConfig(max_episode_steps=150), members, 3)
+print(json.dumps([[files.curve_csv_text(r.curve), r.params["flat"].tobytes().hex()] for r in results]))
+"""
+
+
+def test_bytes_do_not_depend_on_the_cpu_numba_compiles_for(tmp_path):
+    outputs = []
+    for cpu in ("host", "generic"):
+        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / cpu), "NUMBA_NUM_THREADS": "2"}
+        if cpu == "generic":
+            env["NUMBA_CPU_NAME"] = "generic"  # baseline x86-64: no AVX, no FMA
+        proc = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=900)
+        assert proc.returncode == 0, proc.stderr[-2000:]
+        outputs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
+    assert outputs[0] == outputs[1]
