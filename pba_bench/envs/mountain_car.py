@@ -58,52 +58,69 @@ def probe_potential(potential) -> None:
     potential.many(PROBE_OBS, PROBE_ACTIONS if potential.kind == "action" else None, {})
 
 
-@numba.njit(cache=True)
-def _step(pos, vel, fresh, action, action_cost, reward, terminated):
+@numba.njit(cache=True, inline="always")
+def _advance(i, pos, vel, fresh, action, action_cost, reward, terminated):
+    """One agent's gymnasium step, in gymnasium's float32/float64 mixture."""
     f32 = np.float32
+    a = action[i]
+    push = a * f32(POWER)  # float32, as gymnasium's np.float32 * 0.0015
+    if fresh[i]:  # float64 state straight after reset
+        p = pos[i]
+        v = vel[i]
+        v = v + np.float64(push - f32(0.0025 * math.cos(3.0 * p)))
+        if v > MAX_SPEED:
+            v = MAX_SPEED
+        if v < -MAX_SPEED:
+            v = -MAX_SPEED
+        p = p + v
+        if p > MAX_POSITION:
+            p = MAX_POSITION
+        if p < MIN_POSITION:
+            p = MIN_POSITION
+        if p == MIN_POSITION and v < 0:
+            v = 0.0
+        done = p >= GOAL_POSITION and v >= 0.0
+        pos[i] = f32(p)
+        vel[i] = f32(v)
+    else:  # float32 state, float32 arithmetic, float32 comparisons (own names: numba types per name)
+        p32 = f32(pos[i])
+        v32 = f32(vel[i])
+        v32 = v32 + (push - f32(0.0025 * math.cos(np.float64(f32(3.0) * p32))))
+        if v32 > f32(MAX_SPEED):
+            v32 = f32(MAX_SPEED)
+        if v32 < f32(-MAX_SPEED):
+            v32 = f32(-MAX_SPEED)
+        p32 = p32 + v32
+        if p32 > f32(MAX_POSITION):
+            p32 = f32(MAX_POSITION)
+        if p32 < f32(MIN_POSITION):
+            p32 = f32(MIN_POSITION)
+        if p32 == f32(MIN_POSITION) and v32 < 0:
+            v32 = f32(0.0)
+        done = p32 >= f32(GOAL_POSITION) and v32 >= 0
+        pos[i] = p32
+        vel[i] = v32
+    fresh[i] = False
+    terminated[i] = done
+    a64 = np.float64(a)
+    reward[i] = (100.0 if done else 0.0) - a64 * a64 * action_cost
+
+
+@numba.njit(cache=True)
+def _step_active(pos, vel, fresh, elapsed, action, active, action_cost, max_steps, obs, reward, terminated,
+                 truncated):
+    """Step the agents in ``active`` (the others keep their state, reward 0), count their steps,
+    flag truncation at ``max_steps`` and write every agent's float32 observation, in one call."""
     for i in range(pos.shape[0]):
-        a = action[i]
-        push = a * f32(POWER)  # float32, as gymnasium's np.float32 * 0.0015
-        if fresh[i]:  # float64 state straight after reset
-            p = pos[i]
-            v = vel[i]
-            v = v + np.float64(push - f32(0.0025 * math.cos(3.0 * p)))
-            if v > MAX_SPEED:
-                v = MAX_SPEED
-            if v < -MAX_SPEED:
-                v = -MAX_SPEED
-            p = p + v
-            if p > MAX_POSITION:
-                p = MAX_POSITION
-            if p < MIN_POSITION:
-                p = MIN_POSITION
-            if p == MIN_POSITION and v < 0:
-                v = 0.0
-            done = p >= GOAL_POSITION and v >= 0.0
-            pos[i] = f32(p)
-            vel[i] = f32(v)
-        else:  # float32 state, float32 arithmetic, float32 comparisons (own names: numba types per name)
-            p32 = f32(pos[i])
-            v32 = f32(vel[i])
-            v32 = v32 + (push - f32(0.0025 * math.cos(np.float64(f32(3.0) * p32))))
-            if v32 > f32(MAX_SPEED):
-                v32 = f32(MAX_SPEED)
-            if v32 < f32(-MAX_SPEED):
-                v32 = f32(-MAX_SPEED)
-            p32 = p32 + v32
-            if p32 > f32(MAX_POSITION):
-                p32 = f32(MAX_POSITION)
-            if p32 < f32(MIN_POSITION):
-                p32 = f32(MIN_POSITION)
-            if p32 == f32(MIN_POSITION) and v32 < 0:
-                v32 = f32(0.0)
-            done = p32 >= f32(GOAL_POSITION) and v32 >= 0
-            pos[i] = p32
-            vel[i] = v32
-        fresh[i] = False
-        terminated[i] = done
-        a64 = np.float64(a)
-        reward[i] = (100.0 if done else 0.0) - a64 * a64 * action_cost
+        reward[i], terminated[i], truncated[i] = 0.0, False, False
+        if active[i]:
+            _advance(i, pos, vel, fresh, action, action_cost, reward, terminated)
+            elapsed[i] += 1
+            truncated[i] = elapsed[i] >= max_steps and not terminated[i]
+        obs[i, 0] = np.float32(pos[i])
+        obs[i, 1] = np.float32(vel[i])
+
+
 
 
 class BatchedMountainCar:
@@ -124,11 +141,11 @@ class BatchedMountainCar:
         self.vel = np.zeros(self.n)
         self.fresh = np.ones(self.n, dtype=np.bool_)
         self.elapsed = np.zeros(self.n, dtype=np.int64)
-        self._reward = np.zeros(self.n)
-        self._terminated = np.zeros(self.n, dtype=np.bool_)
+        self._obs = np.zeros((self.n, 2), dtype=np.float32)
 
     def observe(self) -> np.ndarray:
-        return np.stack([self.pos, self.vel], axis=1).astype(np.float32)
+        """Every agent's observation (float32 (N, 2)): position, velocity."""
+        return self._obs.copy()
 
     def reset(self, agents) -> None:
         """Start a new episode for each agent index in ``agents``."""
@@ -137,6 +154,7 @@ class BatchedMountainCar:
             self.vel[i] = 0.0
             self.fresh[i] = True
             self.elapsed[i] = 0
+            self._obs[i] = self.pos[i], 0.0
 
     infos = None  # gymnasium's info is {} at every step
 
@@ -145,22 +163,13 @@ class BatchedMountainCar:
 
         ``action``: (N,) or (N, 1) float32, already clipped."""
         action = np.asarray(action, dtype=np.float32).reshape(self.n)
-        if active is None or active.all():
-            idx = slice(None)
-        else:
-            idx = np.flatnonzero(active)
-        pos, vel, fresh = self.pos[idx], self.vel[idx], self.fresh[idx]
-        reward, terminated = self._reward[idx].copy(), self._terminated[idx].copy()
-        _step(pos, vel, fresh, action[idx], self.action_cost, reward, terminated)
-        self.pos[idx], self.vel[idx], self.fresh[idx] = pos, vel, fresh
-        self.elapsed[idx] += 1
-        full_reward = np.zeros(self.n)
-        full_term = np.zeros(self.n, dtype=np.bool_)
-        full_reward[idx], full_term[idx] = reward, terminated
-        truncated = (self.elapsed >= self.max_episode_steps) & ~full_term
-        if active is not None:
-            truncated &= active
-        return self.observe(), full_reward, full_term, truncated
+        active = np.ones(self.n, dtype=np.bool_) if active is None else np.asarray(active, dtype=np.bool_)
+        obs, reward = np.empty((self.n, 2), dtype=np.float32), np.empty(self.n)
+        terminated, truncated = np.empty(self.n, dtype=np.bool_), np.empty(self.n, dtype=np.bool_)
+        _step_active(self.pos, self.vel, self.fresh, self.elapsed, action, active, self.action_cost,
+                     self.max_episode_steps, obs, reward, terminated, truncated)
+        self._obs = obs
+        return obs.copy(), reward, terminated, truncated
 
 
 class ActionCost(gym.Wrapper):

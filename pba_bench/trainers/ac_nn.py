@@ -306,9 +306,10 @@ def train_batch(env, members: list[Member], episodes: int,
                      phi_next_sa, phi_prev, codes, gamma, lr_actor, lr_critic, active, dt(1 - b1), dt(b2), dt(1 - b2),
                      dt(eps_adam), dt(1 / (1 - b1 ** steps)), dt(math.sqrt(1 - b2 ** steps)), acts, acts2, policy_acts,
                      cached, g, spare, grad, shaped, diverged)
-        for i in np.flatnonzero(diverged):
-            status[i] = "diverged"
-        active &= ~diverged
+        if diverged.any():
+            for i in np.flatnonzero(diverged):
+                status[i] = "diverged"
+            active &= ~diverged
 
         ep_ret += np.where(active, reward, 0.0)
         ep_shaped += np.where(active, shaped, 0.0)
