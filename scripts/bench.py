@@ -71,12 +71,19 @@ def sb3_a2c_steps_per_second(steps: int, shaped: bool = False) -> float | None:
     return steps / (time.perf_counter() - tic)
 
 
+REPEATS = 3  # best of: this machine's speed wanders by +-20 % from one second to the next
+
+
 def _lockstep(train_batch, env, algo, n: int, episodes: int = 1) -> float:
-    """Agent-steps/s of one ``train_batch`` call with n members (the four schemes in turn)."""
+    """Agent-steps/s of a ``train_batch`` call with n members (the four schemes in turn), best of
+    ``REPEATS`` (the runs are identical, so the fastest is the least disturbed)."""
     members = [ac_nn.Member(("none", "pbrs", "ahead", "back")[i % 4], algo, i) for i in range(n)]
-    tic = time.perf_counter()
-    results = train_batch(env, members, episodes)
-    return sum(r.env_steps for r in results) / (time.perf_counter() - tic)
+    best = 0.0
+    for _ in range(REPEATS):
+        tic = time.perf_counter()
+        results = train_batch(env, members, episodes)
+        best = max(best, sum(r.env_steps for r in results) / (time.perf_counter() - tic))
+    return best
 
 
 def bench_neural(quick: bool) -> list[tuple[str, float, str, float]]:

@@ -1,6 +1,7 @@
 #!/usr/bin/env bash
 # Beyond the paper: does look-back's advantage survive when the actor's learning rate is tuned?
-#   bash scripts/lr_sensitivity.sh             (recorded: 84 minutes, on cores shared with other work; outside reproduce_paper.sh)
+#   bash scripts/lr_sensitivity.sh             (measured: 624 s with the gridworld runs already there, i.e. the 240
+#   mountain-car runs on both cores; outside reproduce_paper.sh)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-outputs/lr_sensitivity}

@@ -1,6 +1,6 @@
 #!/usr/bin/env bash
 # Reproduce every experiment of the paper from scratch into outputs/paper/, on both cores.
-#   bash scripts/reproduce_paper.sh            (measured: 46 minutes on the 2-core machine; see the MANIFEST)
+#   bash scripts/reproduce_paper.sh            (measured: 608 s on the 2-core machine; see the MANIFEST)
 # Sweeps resume: rerunning after an interruption trains only what is missing.
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -150,12 +150,12 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/frozen
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/frozen/pba_bench/conf
+    - path: /work/main/pba_bench/conf
       schema: file
       provider: main
     - path: ''
@@ -164,6 +164,7 @@ hydra:
     output_dir: ???
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
       scheme: back
       env: mountain_car
@@ -184,9 +185,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
   name: back
+  potential: ${scheme.action_potential}
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 1.0e-05
@@ -204,3 +212,4 @@ task: train
 resume: true
 batch_size: 120
 batch_spec: null
+setting: paper_text

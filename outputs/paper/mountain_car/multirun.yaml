@@ -163,6 +163,7 @@ hydra:
     output_dir: ???
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
       scheme: back
       env: mountain_car
@@ -183,9 +184,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
   name: back
+  potential: ${scheme.action_potential}
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 1.0e-05
@@ -203,3 +211,4 @@ task: train
 resume: true
 batch_size: 60
 batch_spec: null
+setting: paper_text

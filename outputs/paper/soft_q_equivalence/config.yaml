@@ -1,17 +1,30 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 6c7db664188e82a31ca0b982e8f6b747603d0820052b8509d1f2caffe492ce12
 env:
   name: puddle_jump
   p_jump: 0.2
   alias: true
   max_episode_steps: 500
-  u0: 0.0
-  u1: 0.1
-  advice_high: 0.15
   default_episodes: 300
   converge_window: 10
   converge_fraction: 0.95
+  puddle: block
+  aliased_cell:
+  - 8
+  - 9
+  goal_reward: 999.95
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
 scheme:
   name: pbrs
+  potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
+  lookback_start: zero
 algo:
   name: soft_q
   alpha: 1.0
@@ -26,3 +39,4 @@ task: soft_q_equivalence
 resume: true
 batch_size: 40
 batch_spec: null
+setting: paper_text

@@ -1,3 +1,7 @@
+record:
+  numerics_version: 2
+  package_version: 0.2.0
+  config_sha256: 7ddc6c469f6cf8a1f49efbdf4667c6704a650d532659b428319e894425948943
 env:
   name: mountain_car
   action_cost: 0.1
@@ -5,9 +9,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
   name: pbrs
+  potential: pba_bench.paper_potentials:mountain_car_pbrs
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 0.0001
@@ -25,3 +36,4 @@ task: train
 resume: true
 batch_size: 120
 batch_spec: null
+setting: paper_text

@@ -148,6 +148,7 @@ hydra:
     output_dir: /work/main/outputs/paper/exact_p0.2_noalias
     choices:
       experiment: exact
+      setting: paper_text
       algo: ac_tabular
       scheme: back
       env: puddle_jump

@@ -1,22 +1,36 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 36de924e1f45d488904e2357b5399fe1d05b234918f2c7d1b73f6d5ae31f8c20
 env:
   name: puddle_jump
   p_jump: 0.9
   alias: true
   max_episode_steps: 500
-  u0: 0.0
-  u1: 0.1
-  advice_high: 0.15
   default_episodes: 300
   converge_window: 10
   converge_fraction: 0.95
+  puddle: block
+  aliased_cell:
+  - 8
+  - 9
+  goal_reward: 999.95
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
 scheme:
   name: ahead
+  potential: pba_bench.paper_potentials:puddle_jump_pba
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
+  lookback_start: zero
 algo:
   name: ac_tabular
   lr_actor: 0.2
   lr_critic: 0.001
   gamma: 1.0
+  actor_update: softmax
 seed: 43
 episodes: 300
 name: default
@@ -25,3 +39,4 @@ task: train
 resume: true
 batch_size: 40
 batch_spec: null
+setting: paper_text

@@ -147,6 +147,7 @@ hydra:
     output_dir: /work/main/outputs/paper/soft_q_equivalence
     choices:
       experiment: soft_q_equivalence
+      setting: paper_text
       algo: soft_q
       scheme: pbrs
       env: puddle_jump

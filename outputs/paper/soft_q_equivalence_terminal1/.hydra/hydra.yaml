@@ -148,6 +148,7 @@ hydra:
     output_dir: /work/main/outputs/paper/soft_q_equivalence_terminal1
     choices:
       experiment: soft_q_equivalence
+      setting: paper_text
       algo: soft_q
       scheme: pbrs
       env: puddle_jump

@@ -3,20 +3,30 @@ env:
   p_jump: 0.8
   alias: true
   max_episode_steps: 500
-  u0: 0.0
-  u1: 0.1
-  advice_high: 0.15
   default_episodes: 300
   converge_window: 10
   converge_fraction: 0.95
+  puddle: block
+  aliased_cell:
+  - 8
+  - 9
+  goal_reward: 999.95
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
 scheme:
   name: none
+  potential: null
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
+  lookback_start: zero
 algo:
   name: ac_tabular
   lr_actor: 0.2
   lr_critic: 0.001
   gamma: 1.0
+  actor_update: softmax
 seed: 43
 episodes: 300
 name: default
@@ -25,3 +35,4 @@ task: train
 resume: true
 batch_size: 40
 batch_spec: null
+setting: paper_text

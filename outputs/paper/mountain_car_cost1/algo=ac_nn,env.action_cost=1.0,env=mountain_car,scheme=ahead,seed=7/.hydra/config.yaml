@@ -5,9 +5,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
   name: ahead
+  potential: pba_bench.paper_potentials:mountain_car_pba
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 1.0e-05
@@ -25,3 +32,4 @@ task: train
 resume: true
 batch_size: 20
 batch_spec: null
+setting: paper_text

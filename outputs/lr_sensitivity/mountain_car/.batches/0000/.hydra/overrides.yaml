@@ -4,4 +4,4 @@
 - seed=0
 - algo.lr_actor=1e-05
 - batch_size=120
-- batch_spec=/work/frozen/outputs/lr_sensitivity/mountain_car/.batches/0000.yaml
+- batch_spec=/work/main/outputs/lr_sensitivity/mountain_car/.batches/0000.json

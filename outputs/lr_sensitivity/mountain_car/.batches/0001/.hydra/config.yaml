@@ -5,9 +5,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
   name: none
+  potential: null
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 0.0001
@@ -24,4 +31,5 @@ progress: true
 task: train
 resume: true
 batch_size: 120
-batch_spec: /work/frozen/outputs/lr_sensitivity/mountain_car/.batches/0001.yaml
+batch_spec: /work/main/outputs/lr_sensitivity/mountain_car/.batches/0001.json
+setting: paper_text

@@ -129,7 +129,7 @@ hydra:
     - seed=0
     - algo.lr_actor=0.0001
     - batch_size=120
-    - batch_spec=/work/frozen/outputs/lr_sensitivity/mountain_car/.batches/0001.yaml
+    - batch_spec=/work/main/outputs/lr_sensitivity/mountain_car/.batches/0001.json
   job:
     name: cli
     chdir: null
@@ -152,20 +152,21 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/frozen
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/frozen/pba_bench/conf
+    - path: /work/main/pba_bench/conf
       schema: file
       provider: main
     - path: ''
       schema: structured
       provider: schema
-    output_dir: /work/frozen/outputs/lr_sensitivity/mountain_car/.batches/0001
+    output_dir: /work/main/outputs/lr_sensitivity/mountain_car/.batches/0001
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
       scheme: none
       env: mountain_car

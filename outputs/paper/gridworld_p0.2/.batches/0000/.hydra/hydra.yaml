@@ -126,7 +126,7 @@ hydra:
     - scheme=none
     - seed=0
     - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0000.yaml
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0000.json
   job:
     name: cli
     chdir: null
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0000
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

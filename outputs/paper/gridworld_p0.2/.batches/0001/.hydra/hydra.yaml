@@ -124,13 +124,13 @@ hydra:
     - hydra.sweep.subdir=.batches/0001
     task:
     - scheme=none
-    - seed=20
-    - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0001.yaml
+    - seed=0
+    - env.alias=False
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0001.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=none,seed=20
+    override_dirname: env.alias=False,scheme=none,seed=0
     id: cli_1
     num: 1
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0001
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

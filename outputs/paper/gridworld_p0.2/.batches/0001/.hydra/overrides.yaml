@@ -1,4 +1,4 @@
 - scheme=none
-- seed=20
-- env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0001.yaml
+- seed=0
+- env.alias=False
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0001.json

@@ -124,13 +124,13 @@ hydra:
     - hydra.sweep.subdir=.batches/0002
     task:
     - scheme=none
-    - seed=40
+    - seed=1
     - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0002.yaml
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0002.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=none,seed=40
+    override_dirname: env.alias=True,scheme=none,seed=1
     id: cli_2
     num: 2
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0002
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

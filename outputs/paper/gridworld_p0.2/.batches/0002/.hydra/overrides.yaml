@@ -1,4 +1,4 @@
 - scheme=none
-- seed=40
+- seed=1
 - env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0002.yaml
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0002.json

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0003
     task:
-    - scheme=pbrs
-    - seed=10
-    - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0003.yaml
+    - scheme=none
+    - seed=1
+    - env.alias=False
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0003.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=pbrs,seed=10
+    override_dirname: env.alias=False,scheme=none,seed=1
     id: cli_3
     num: 3
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0003
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: pbrs
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

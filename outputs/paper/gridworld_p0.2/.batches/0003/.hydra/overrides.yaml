@@ -1,4 +1,4 @@
-- scheme=pbrs
-- seed=10
-- env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0003.yaml
+- scheme=none
+- seed=1
+- env.alias=False
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0003.json

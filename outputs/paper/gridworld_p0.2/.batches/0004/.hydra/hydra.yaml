@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0004
     task:
-    - scheme=pbrs
-    - seed=30
+    - scheme=none
+    - seed=2
     - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0004.yaml
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0004.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=pbrs,seed=30
+    override_dirname: env.alias=True,scheme=none,seed=2
     id: cli_4
     num: 4
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0004
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: pbrs
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

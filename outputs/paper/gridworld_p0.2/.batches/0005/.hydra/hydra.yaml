@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0005
     task:
-    - scheme=ahead
-    - seed=0
-    - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0005.yaml
+    - scheme=none
+    - seed=2
+    - env.alias=False
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0005.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=ahead,seed=0
+    override_dirname: env.alias=False,scheme=none,seed=2
     id: cli_5
     num: 5
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0005
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

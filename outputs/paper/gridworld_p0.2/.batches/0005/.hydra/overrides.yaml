@@ -1,4 +1,4 @@
-- scheme=ahead
-- seed=0
-- env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0005.yaml
+- scheme=none
+- seed=2
+- env.alias=False
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0005.json

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0006
     task:
-    - scheme=ahead
-    - seed=20
+    - scheme=none
+    - seed=3
     - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0006.yaml
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0006.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=ahead,seed=20
+    override_dirname: env.alias=True,scheme=none,seed=3
     id: cli_6
     num: 6
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0006
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

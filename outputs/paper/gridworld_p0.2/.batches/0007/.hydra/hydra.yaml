@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0007
     task:
-    - scheme=ahead
-    - seed=40
-    - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0007.yaml
+    - scheme=none
+    - seed=3
+    - env.alias=False
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0007.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=ahead,seed=40
+    override_dirname: env.alias=False,scheme=none,seed=3
     id: cli_7
     num: 7
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0007
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

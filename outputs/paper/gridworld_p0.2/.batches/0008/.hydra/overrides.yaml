@@ -1,4 +1,4 @@
-- scheme=back
-- seed=10
+- scheme=none
+- seed=4
 - env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0008.yaml
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0008.json

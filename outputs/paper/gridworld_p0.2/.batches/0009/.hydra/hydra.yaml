@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0009
     task:
-    - scheme=back
-    - seed=30
-    - env.alias=True
-    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0009.yaml
+    - scheme=none
+    - seed=4
+    - env.alias=False
+    - batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0009.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.alias=True,scheme=back,seed=30
+    override_dirname: env.alias=False,scheme=none,seed=4
     id: cli_9
     num: 9
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_p0.2/.batches/0009
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

@@ -1,4 +1,4 @@
-- scheme=back
-- seed=30
-- env.alias=True
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0009.yaml
+- scheme=none
+- seed=4
+- env.alias=False
+- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0009.json

@@ -126,7 +126,7 @@ hydra:
     - env.p_jump=0.1
     - scheme=none
     - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0000.yaml
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0000.json
   job:
     name: cli
     chdir: null
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0000
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

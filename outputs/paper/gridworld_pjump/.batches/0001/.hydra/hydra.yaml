@@ -125,12 +125,12 @@ hydra:
     task:
     - env.p_jump=0.1
     - scheme=none
-    - seed=40
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0001.yaml
+    - seed=1
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0001.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.1,scheme=none,seed=40
+    override_dirname: env.p_jump=0.1,scheme=none,seed=1
     id: cli_1
     num: 1
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0001
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

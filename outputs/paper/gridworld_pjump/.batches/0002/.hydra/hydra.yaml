@@ -124,13 +124,13 @@ hydra:
     - hydra.sweep.subdir=.batches/0002
     task:
     - env.p_jump=0.1
-    - scheme=pbrs
-    - seed=30
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0002.yaml
+    - scheme=none
+    - seed=2
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0002.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.1,scheme=pbrs,seed=30
+    override_dirname: env.p_jump=0.1,scheme=none,seed=2
     id: cli_2
     num: 2
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0002
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: pbrs
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

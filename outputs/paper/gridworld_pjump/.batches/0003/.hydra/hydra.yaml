@@ -124,13 +124,13 @@ hydra:
     - hydra.sweep.subdir=.batches/0003
     task:
     - env.p_jump=0.1
-    - scheme=ahead
-    - seed=20
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0003.yaml
+    - scheme=none
+    - seed=3
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0003.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.1,scheme=ahead,seed=20
+    override_dirname: env.p_jump=0.1,scheme=none,seed=3
     id: cli_3
     num: 3
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0003
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

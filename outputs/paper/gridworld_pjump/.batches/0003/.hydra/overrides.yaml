@@ -1,4 +1,4 @@
 - env.p_jump=0.1
-- scheme=ahead
-- seed=20
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0003.yaml
+- scheme=none
+- seed=3
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0003.json

@@ -124,13 +124,13 @@ hydra:
     - hydra.sweep.subdir=.batches/0004
     task:
     - env.p_jump=0.1
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0004.yaml
+    - scheme=none
+    - seed=4
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0004.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.1,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=4
     id: cli_4
     num: 4
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0004
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

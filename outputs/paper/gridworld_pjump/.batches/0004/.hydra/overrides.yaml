@@ -1,4 +1,4 @@
 - env.p_jump=0.1
-- scheme=back
-- seed=10
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0004.yaml
+- scheme=none
+- seed=4
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0004.json

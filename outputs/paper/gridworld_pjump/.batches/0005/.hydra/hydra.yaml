@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0005
     task:
-    - env.p_jump=0.2
+    - env.p_jump=0.1
     - scheme=none
-    - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0005.yaml
+    - seed=5
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0005.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.2,scheme=none,seed=0
+    override_dirname: env.p_jump=0.1,scheme=none,seed=5
     id: cli_5
     num: 5
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0005
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0006
     task:
-    - env.p_jump=0.2
+    - env.p_jump=0.1
     - scheme=none
-    - seed=40
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0006.yaml
+    - seed=6
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0006.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.2,scheme=none,seed=40
+    override_dirname: env.p_jump=0.1,scheme=none,seed=6
     id: cli_6
     num: 6
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0006
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0008
     task:
-    - env.p_jump=0.2
-    - scheme=ahead
-    - seed=20
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0008.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=8
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0008.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.2,scheme=ahead,seed=20
+    override_dirname: env.p_jump=0.1,scheme=none,seed=8
     id: cli_8
     num: 8
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0008
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0010
     task:
-    - env.p_jump=0.3
+    - env.p_jump=0.1
     - scheme=none
-    - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0010.yaml
+    - seed=10
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0010.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.3,scheme=none,seed=0
+    override_dirname: env.p_jump=0.1,scheme=none,seed=10
     id: cli_10
     num: 10
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0010
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0011
     task:
-    - env.p_jump=0.3
+    - env.p_jump=0.1
     - scheme=none
-    - seed=40
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0011.yaml
+    - seed=11
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0011.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.3,scheme=none,seed=40
+    override_dirname: env.p_jump=0.1,scheme=none,seed=11
     id: cli_11
     num: 11
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0011
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

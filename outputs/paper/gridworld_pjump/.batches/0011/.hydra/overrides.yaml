@@ -1,4 +1,4 @@
-- env.p_jump=0.3
+- env.p_jump=0.1
 - scheme=none
-- seed=40
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0011.yaml
+- seed=11
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0011.json

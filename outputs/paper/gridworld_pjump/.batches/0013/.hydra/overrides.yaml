@@ -1,4 +1,4 @@
-- env.p_jump=0.3
-- scheme=ahead
-- seed=20
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0013.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=13
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0013.json

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0014
     task:
-    - env.p_jump=0.3
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0014.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=14
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0014.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.3,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=14
     id: cli_14
     num: 14
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0014
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0015
     task:
-    - env.p_jump=0.4
+    - env.p_jump=0.1
     - scheme=none
-    - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0015.yaml
+    - seed=15
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0015.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.4,scheme=none,seed=0
+    override_dirname: env.p_jump=0.1,scheme=none,seed=15
     id: cli_15
     num: 15
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0015
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

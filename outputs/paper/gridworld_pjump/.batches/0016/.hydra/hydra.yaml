@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0016
     task:
-    - env.p_jump=0.4
+    - env.p_jump=0.1
     - scheme=none
-    - seed=40
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0016.yaml
+    - seed=16
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0016.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.4,scheme=none,seed=40
+    override_dirname: env.p_jump=0.1,scheme=none,seed=16
     id: cli_16
     num: 16
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0016
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

@@ -1,4 +1,4 @@
-- env.p_jump=0.4
-- scheme=pbrs
-- seed=30
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0017.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=17
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0017.json

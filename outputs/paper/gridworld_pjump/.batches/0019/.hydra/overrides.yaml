@@ -1,4 +1,4 @@
-- env.p_jump=0.4
-- scheme=back
-- seed=10
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0019.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=19
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0019.json

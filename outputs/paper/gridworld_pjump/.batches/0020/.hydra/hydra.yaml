@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0020
     task:
-    - env.p_jump=0.5
+    - env.p_jump=0.1
     - scheme=none
-    - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0020.yaml
+    - seed=20
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0020.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.5,scheme=none,seed=0
+    override_dirname: env.p_jump=0.1,scheme=none,seed=20
     id: cli_20
     num: 20
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0020
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

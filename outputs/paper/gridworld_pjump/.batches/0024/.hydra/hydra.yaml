@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0024
     task:
-    - env.p_jump=0.5
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0024.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=24
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0024.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.5,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=24
     id: cli_24
     num: 24
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0024
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

@@ -1,4 +1,4 @@
-- env.p_jump=0.6
+- env.p_jump=0.1
 - scheme=none
-- seed=0
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0025.yaml
+- seed=25
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0025.json

@@ -1,4 +1,4 @@
-- env.p_jump=0.6
+- env.p_jump=0.1
 - scheme=none
-- seed=40
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0026.yaml
+- seed=26
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0026.json

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0028
     task:
-    - env.p_jump=0.6
-    - scheme=ahead
-    - seed=20
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0028.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=28
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0028.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.6,scheme=ahead,seed=20
+    override_dirname: env.p_jump=0.1,scheme=none,seed=28
     id: cli_28
     num: 28
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0028
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: ahead
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0029
     task:
-    - env.p_jump=0.6
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0029.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=29
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0029.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.6,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=29
     id: cli_29
     num: 29
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0029
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

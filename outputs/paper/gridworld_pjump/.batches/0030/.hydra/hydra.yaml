@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0030
     task:
-    - env.p_jump=0.7
+    - env.p_jump=0.1
     - scheme=none
-    - seed=0
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0030.yaml
+    - seed=30
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0030.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.7,scheme=none,seed=0
+    override_dirname: env.p_jump=0.1,scheme=none,seed=30
     id: cli_30
     num: 30
     config_name: config
@@ -163,6 +163,7 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0030
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
       scheme: none
       env: puddle_jump

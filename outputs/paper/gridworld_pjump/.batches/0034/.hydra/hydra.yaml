@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0034
     task:
-    - env.p_jump=0.7
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0034.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=34
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0034.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.7,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=34
     id: cli_34
     num: 34
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0034
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

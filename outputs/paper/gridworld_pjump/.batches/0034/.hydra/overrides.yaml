@@ -1,4 +1,4 @@
-- env.p_jump=0.7
-- scheme=back
-- seed=10
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0034.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=34
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0034.json

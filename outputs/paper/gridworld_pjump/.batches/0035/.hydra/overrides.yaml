@@ -1,4 +1,4 @@
-- env.p_jump=0.8
+- env.p_jump=0.1
 - scheme=none
-- seed=0
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0035.yaml
+- seed=35
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0035.json

@@ -1,4 +1,4 @@
-- env.p_jump=0.8
+- env.p_jump=0.1
 - scheme=none
-- seed=40
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0036.yaml
+- seed=36
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0036.json

@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0039
     task:
-    - env.p_jump=0.8
-    - scheme=back
-    - seed=10
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0039.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=39
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0039.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.8,scheme=back,seed=10
+    override_dirname: env.p_jump=0.1,scheme=none,seed=39
     id: cli_39
     num: 39
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0039
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: back
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

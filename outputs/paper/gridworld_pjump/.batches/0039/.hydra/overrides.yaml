@@ -1,4 +1,4 @@
-- env.p_jump=0.8
-- scheme=back
-- seed=10
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0039.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=39
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0039.json

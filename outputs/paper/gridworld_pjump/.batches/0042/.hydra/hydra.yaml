@@ -123,14 +123,14 @@ hydra:
     - hydra.mode=MULTIRUN
     - hydra.sweep.subdir=.batches/0042
     task:
-    - env.p_jump=0.9
-    - scheme=pbrs
-    - seed=30
-    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0042.yaml
+    - env.p_jump=0.1
+    - scheme=none
+    - seed=42
+    - batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0042.json
   job:
     name: cli
     chdir: null
-    override_dirname: env.p_jump=0.9,scheme=pbrs,seed=30
+    override_dirname: env.p_jump=0.1,scheme=none,seed=42
     id: cli_42
     num: 42
     config_name: config
@@ -163,8 +163,9 @@ hydra:
     output_dir: /work/main/outputs/paper/gridworld_pjump/.batches/0042
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_tabular
-      scheme: pbrs
+      scheme: none
       env: puddle_jump
       hydra/env: default
       hydra/callbacks: null

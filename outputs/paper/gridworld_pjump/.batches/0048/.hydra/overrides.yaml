@@ -1,4 +1,4 @@
-- env.p_jump=1.0
-- scheme=ahead
-- seed=20
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0048.yaml
+- env.p_jump=0.1
+- scheme=none
+- seed=48
+- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0048.json

@@ -128,7 +128,7 @@ hydra:
     - scheme=none
     - seed=0
     - batch_size=60
-    - batch_spec=/work/main/outputs/paper/mountain_car/.batches/0000.yaml
+    - batch_spec=/work/main/outputs/paper/mountain_car/.batches/0000.json
   job:
     name: cli
     chdir: null
@@ -165,6 +165,7 @@ hydra:
     output_dir: /work/main/outputs/paper/mountain_car/.batches/0000
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
       scheme: none
       env: mountain_car

@@ -3,4 +3,4 @@
 - scheme=none
 - seed=0
 - batch_size=60
-- batch_spec=/work/main/outputs/paper/mountain_car/.batches/0000.yaml
+- batch_spec=/work/main/outputs/paper/mountain_car/.batches/0000.json

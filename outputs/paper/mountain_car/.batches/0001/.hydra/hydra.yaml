@@ -125,14 +125,14 @@ hydra:
     task:
     - env=mountain_car
     - algo=ac_nn
-    - scheme=ahead
-    - seed=0
+    - scheme=none
+    - seed=1
     - batch_size=60
-    - batch_spec=/work/main/outputs/paper/mountain_car/.batches/0001.yaml
+    - batch_spec=/work/main/outputs/paper/mountain_car/.batches/0001.json
   job:
     name: cli
     chdir: null
-    override_dirname: algo=ac_nn,env=mountain_car,scheme=ahead,seed=0
+    override_dirname: algo=ac_nn,env=mountain_car,scheme=none,seed=1
     id: cli_1
     num: 1
     config_name: config
@@ -165,8 +165,9 @@ hydra:
     output_dir: /work/main/outputs/paper/mountain_car/.batches/0001
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
-      scheme: ahead
+      scheme: none
       env: mountain_car
       hydra/env: default
       hydra/callbacks: null

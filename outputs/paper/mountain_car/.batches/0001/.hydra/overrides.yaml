@@ -1,6 +1,6 @@
 - env=mountain_car
 - algo=ac_nn
-- scheme=ahead
-- seed=0
+- scheme=none
+- seed=1
 - batch_size=60
-- batch_spec=/work/main/outputs/paper/mountain_car/.batches/0001.yaml
+- batch_spec=/work/main/outputs/paper/mountain_car/.batches/0001.json

@@ -129,7 +129,7 @@ hydra:
     - seed=0
     - env.action_cost=1.0
     - batch_size=20
-    - batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0000.yaml
+    - batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0000.json
   job:
     name: cli
     chdir: null
@@ -166,6 +166,7 @@ hydra:
     output_dir: /work/main/outputs/paper/mountain_car_cost1/.batches/0000
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
       scheme: none
       env: mountain_car

@@ -4,4 +4,4 @@
 - seed=0
 - env.action_cost=1.0
 - batch_size=20
-- batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0000.yaml
+- batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0000.json

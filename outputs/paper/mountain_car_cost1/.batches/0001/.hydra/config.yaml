@@ -5,9 +5,16 @@ env:
   default_episodes: 250
   converge_window: 10
   converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
 scheme:
-  name: ahead
+  name: none
+  potential: null
+  potential_kwargs: {}
   terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
 algo:
   name: ac_nn
   lr_actor: 1.0e-05
@@ -17,11 +24,12 @@ algo:
   - 64
   - 64
   dtype: float32
-seed: 0
+seed: 1
 episodes: ${env.default_episodes}
 name: default
 progress: true
 task: train
 resume: true
 batch_size: 20
-batch_spec: /work/main/outputs/paper/mountain_car_cost1/.batches/0001.yaml
+batch_spec: /work/main/outputs/paper/mountain_car_cost1/.batches/0001.json
+setting: paper_text

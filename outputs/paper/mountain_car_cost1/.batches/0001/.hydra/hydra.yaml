@@ -125,15 +125,15 @@ hydra:
     task:
     - env=mountain_car
     - algo=ac_nn
-    - scheme=ahead
-    - seed=0
+    - scheme=none
+    - seed=1
     - env.action_cost=1.0
     - batch_size=20
-    - batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0001.yaml
+    - batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0001.json
   job:
     name: cli
     chdir: null
-    override_dirname: algo=ac_nn,env.action_cost=1.0,env=mountain_car,scheme=ahead,seed=0
+    override_dirname: algo=ac_nn,env.action_cost=1.0,env=mountain_car,scheme=none,seed=1
     id: cli_1
     num: 1
     config_name: config
@@ -166,8 +166,9 @@ hydra:
     output_dir: /work/main/outputs/paper/mountain_car_cost1/.batches/0001
     choices:
       experiment: null
+      setting: paper_text
       algo: ac_nn
-      scheme: ahead
+      scheme: none
       env: mountain_car
       hydra/env: default
       hydra/callbacks: null

@@ -1,7 +1,7 @@
 - env=mountain_car
 - algo=ac_nn
-- scheme=ahead
-- seed=0
+- scheme=none
+- seed=1
 - env.action_cost=1.0
 - batch_size=20
-- batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0001.yaml
+- batch_spec=/work/main/outputs/paper/mountain_car_cost1/.batches/0001.json
