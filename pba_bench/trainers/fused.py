@@ -43,6 +43,24 @@ POW2 = np.array([math.ldexp(1.0, k) for k in range(-POW2_BIAS, 1024)])
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
+def _exp_reduced(r):
+    """e**r for |r| up to about ln(2)/2: the degree-13 Taylor polynomial, in Horner form."""
+    s = 1.0 + r * (1.0 / 13.0)
+    s = 1.0 + r * (1.0 / 12.0) * s
+    s = 1.0 + r * (1.0 / 11.0) * s
+    s = 1.0 + r * (1.0 / 10.0) * s
+    s = 1.0 + r * (1.0 / 9.0) * s
+    s = 1.0 + r * (1.0 / 8.0) * s
+    s = 1.0 + r * (1.0 / 7.0) * s
+    s = 1.0 + r * (1.0 / 6.0) * s
+    s = 1.0 + r * (1.0 / 5.0) * s
+    s = 1.0 + r * (1.0 / 4.0) * s
+    s = 1.0 + r * (1.0 / 3.0) * s
+    s = 1.0 + r * 0.5 * s
+    return 1.0 + r * s
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def exp_(x):
     """e**x to a few ulp: Cody-Waite reduction by ln 2, a degree-13 Taylor polynomial, exact scaling.
     Above 709 it returns inf (e**709.78 is the largest double; nothing here gets near)."""
@@ -57,20 +75,7 @@ def exp_(x):
     if k > t:
         k -= 1
     r = (x - k * LN2_HI) - k * LN2_LO
-    s = 1.0 + r * (1.0 / 13.0)
-    s = 1.0 + r * (1.0 / 12.0) * s
-    s = 1.0 + r * (1.0 / 11.0) * s
-    s = 1.0 + r * (1.0 / 10.0) * s
-    s = 1.0 + r * (1.0 / 9.0) * s
-    s = 1.0 + r * (1.0 / 8.0) * s
-    s = 1.0 + r * (1.0 / 7.0) * s
-    s = 1.0 + r * (1.0 / 6.0) * s
-    s = 1.0 + r * (1.0 / 5.0) * s
-    s = 1.0 + r * (1.0 / 4.0) * s
-    s = 1.0 + r * (1.0 / 3.0) * s
-    s = 1.0 + r * 0.5 * s
-    s = 1.0 + r * s
-    return s * POW2[k + POW2_BIAS]
+    return _exp_reduced(r) * POW2[k + POW2_BIAS]
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -136,20 +141,7 @@ def tanh_(x):
     k = -64 if k < -64 else k
     k = 0 if k > 0 else k
     r = (z - k * LN2_HI) - k * LN2_LO
-    e = 1.0 + r * (1.0 / 13.0)
-    e = 1.0 + r * (1.0 / 12.0) * e
-    e = 1.0 + r * (1.0 / 11.0) * e
-    e = 1.0 + r * (1.0 / 10.0) * e
-    e = 1.0 + r * (1.0 / 9.0) * e
-    e = 1.0 + r * (1.0 / 8.0) * e
-    e = 1.0 + r * (1.0 / 7.0) * e
-    e = 1.0 + r * (1.0 / 6.0) * e
-    e = 1.0 + r * (1.0 / 5.0) * e
-    e = 1.0 + r * (1.0 / 4.0) * e
-    e = 1.0 + r * (1.0 / 3.0) * e
-    e = 1.0 + r * 0.5 * e
-    e = 1.0 + r * e
-    u = e * POW2[k + POW2_BIAS]
+    u = _exp_reduced(r) * POW2[k + POW2_BIAS]
     large = (1.0 - u) / (1.0 + u)
     t = small if a < 0.5 else large
     return t if x >= 0.0 else -t
