@@ -1,7 +1,7 @@
 """The authors' notebook as a second anchor: the printout check, the one-at-a-time ablation between
 ``setting=paper_text`` and ``setting=authors_code``, and the gridworld figures under both.
 
-    python scripts/authors_code.py                 # everything into outputs/authors_code/ (~20 min)
+    python scripts/authors_code.py                 # everything into outputs/authors_code/ (733 s, both cores)
     python scripts/authors_code.py --tables-only   # rebuild the tables and figures from the runs
     python scripts/authors_code.py --check-resume  # each committed sweep resumes as complete (on a copy)
 
