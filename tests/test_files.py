@@ -38,3 +38,10 @@ def test_committed_records_dump_and_load_as_omegaconf_does(path):
     text = path.read_text()
     assert files.yaml_data(text) == OmegaConf.to_container(OmegaConf.create(text))
     assert files.yaml_text(files.yaml_data(text)) == OmegaConf.to_yaml(OmegaConf.create(text))
+
+
+def test_yaml_data_reads_scalars_by_omegaconfs_rules_not_yaml_1_1s():
+    # YAML 1.1 reads an unquoted 1e-5 as a string and 2026-12-15 as a date; OmegaConf as a float and a string
+    text = "lr: 1e-5\nday: 2026-12-15\nbig: 3E+2\n"
+    assert files.yaml_data(text) == OmegaConf.to_container(OmegaConf.create(text)) == {
+        "lr": 1e-05, "day": "2026-12-15", "big": 300.0}
