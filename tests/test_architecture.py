@@ -20,7 +20,8 @@ LAYERS = [
     ("run", ("pba_bench.runner", "pba_bench.sweep")),
     ("build", ("pba_bench.build",)),
     ("trainers", ("pba_bench.trainers",)),
-    ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples")),
+    ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples",
+              "pba_bench.suite")),
     ("core", ("pba_bench.config", "pba_bench.potentials", "pba_bench.shaping", "pba_bench.exact",
               "pba_bench.metrics", "pba_bench.files", "pba_bench.errors", "pba_bench")),
 ]

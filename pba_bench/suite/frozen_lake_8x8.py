@@ -1,0 +1,10 @@
+"""A potential for gymnasium's ``FrozenLake-v1`` with ``map_name=8x8``, slippery (obs: the cell,
+row * 8 + column; the goal is the bottom-right cell; reward 1 there, else 0)."""
+
+from pba_bench.examples.frozen_lake import closer_to_goal
+
+
+def closer_to_goal_8x8(obs, info) -> float:
+    """PBRS: minus the L1 distance to the goal in units of the largest one (0 at the goal, -1 at the
+    start). It ignores the holes, so it can lead toward one: advice, not the answer."""
+    return closer_to_goal(obs, info, size=8)
