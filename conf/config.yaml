@@ -18,6 +18,8 @@ progress: true                     # progress bar for a single run
 task: train                        # what a job does; experiments set it
 resume: true                       # -m skips complete runs; false retrains every run in place
 batch_size: 40                     # -m packs up to this many compatible runs into one job (1: no packing)
+eval_every: 0                      # > 0: evaluation episodes (greedy / mean action) every this many episodes, eval.csv
+eval_episodes: 10                  # episodes per evaluation point
 
 hydra:
   callbacks:

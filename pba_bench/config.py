@@ -102,6 +102,8 @@ class Config:
     batch_size: int = 40  # a sweep packs up to this many compatible runs into one job
     batch_spec: str | None = None  # set by the sweeper on a packed job: the file listing its runs
     setting: str = "paper_text"  # set by conf/setting/*: paper_text | authors_code (recorded, for reports)
+    eval_every: int = 0  # evaluation episodes after every this many training episodes and the last (0: none)
+    eval_episodes: int = 10  # episodes per evaluation point, greedy / mean action (eval.csv)
 
 
 ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig, "ac_nn": AcNNConfig,
@@ -185,6 +187,8 @@ def validate(cfg: DictConfig) -> None:
     require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
     require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
     require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
+    require(cfg.eval_every >= 0, "eval_every", cfg.eval_every, "an integer >= 0 (0: no evaluation episodes)")
+    require(cfg.eval_episodes >= 1, "eval_episodes", cfg.eval_episodes, "an integer >= 1")
     require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
     for key in ("lr_actor", "lr_critic", "lr"):
         if key in cfg.algo:

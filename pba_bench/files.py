@@ -23,6 +23,7 @@ from pba_bench.errors import DamagedRunError
 CURVE = "curve.csv"
 SUMMARY = "summary.json"
 CONFIG = "config.yaml"
+EVAL = "eval.csv"  # evaluation points (pba_bench.trainers.evaluation), only when eval_every > 0
 # Left by scripts/write_manifest.py where it removed a run's curve on purpose (committed results
 # keep some sweeps' summaries only): such a run is complete without its curve.
 PRUNED = "curve.pruned"
@@ -54,6 +55,11 @@ def curve_csv_text(curve: dict) -> str:
     n = len(next(iter(curve.values())))
     frame = pd.DataFrame({"episode": range(1, n + 1), **curve})
     return frame.to_csv(index=False, lineterminator="\n")
+
+
+def table_csv_text(columns: dict) -> str:
+    """The CSV text of equal-length columns, in order (``eval.csv``)."""
+    return pd.DataFrame(columns).to_csv(index=False, lineterminator="\n")
 
 
 # libyaml's emitter and parser with OmegaConf's rules (its quoting of strings that read as numbers

@@ -51,3 +51,11 @@ def summarize(curve: dict[str, np.ndarray], convergence: dict) -> dict:
         "episodes_to_converge": convergence["episodes_to_converge"],
         **extra,
     }
+
+
+def summarize_evaluation(points: dict[str, np.ndarray]) -> dict:
+    """The evaluation part of ``summary.json`` (runs with ``eval_every`` > 0): the number of points and
+    the last point's mean env return and terminated share (the final evaluation)."""
+    return {"eval_points": int(len(points["episode"])),
+            "final_eval_return": float(points["return_mean"][-1]) if len(points["episode"]) else None,
+            "final_eval_terminated_share": float(points["terminated_share"][-1]) if len(points["episode"]) else None}

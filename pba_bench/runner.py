@@ -12,7 +12,7 @@ from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import build, config, files, metrics, sweep
 from pba_bench.envs import registry
-from pba_bench.trainers import ac_tabular, soft_q
+from pba_bench.trainers import ac_tabular, evaluation, soft_q
 from pba_bench.trainers.result import RunResult
 
 
@@ -41,19 +41,29 @@ def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
     stale temp files, the resolved config written."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    for name in (files.SUMMARY, files.CURVE, files.CONFIG):
+    for name in (files.SUMMARY, files.CURVE, files.CONFIG, files.EVAL):
         if (run_dir / name).is_dir():
             shutil.rmtree(run_dir / name)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
+    (run_dir / files.EVAL).unlink(missing_ok=True)  # a run without evaluation must not keep an old one
     files.remove_stale_temporaries(run_dir)
     files.write_atomic(run_dir / files.CONFIG, build.record_text(cfg))
     return run_dir
 
 
+def plan(cfg) -> evaluation.Plan:
+    """The evaluation plan of a config (``eval_every``, ``eval_episodes``)."""
+    return evaluation.Plan(int(cfg.eval_every), int(cfg.eval_episodes))
+
+
 def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
-    """Write the curve, then the summary (last: it marks the run complete)."""
+    """Write the curve and ``eval.csv`` (with evaluation), then the summary (last: it marks the run complete)."""
     files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
-    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(env, result)),
+    evaluated = {}
+    if result.evaluation is not None:
+        files.write_atomic(run_dir / files.EVAL, files.table_csv_text(result.evaluation))
+        evaluated = metrics.summarize_evaluation(result.evaluation)
+    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(env, result)), **evaluated,
                "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
                           **(extra_timing or {})}}
     files.write_json(run_dir / files.SUMMARY, summary)
@@ -66,7 +76,8 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
     if cfg.task == "train":
-        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress)
+        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress,
+                                    evaluation=plan(cfg))
         return _finish(run_dir, env, result, time.perf_counter() - tic)
     if cfg.task == "soft_q_equivalence":
         summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
@@ -112,7 +123,8 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
                       f"({time.perf_counter() - tic:.0f}s)", flush=True)
 
         results = ac_nn.train_batch(env, [ac_nn.Member(s, a, int(cfg.seed)) for (cfg, _, _), (_, s, a)
-                                          in zip(members, objects)], episodes, progress)
+                                          in zip(members, objects)], episodes, progress,
+                                     evaluation=plan(members[0][0]))
         wall = time.perf_counter() - tic
         for i, (run_dir, result) in enumerate(zip(dirs, results)):
             summaries.append(_finish(run_dir, env, result, wall, {"batch_size": len(members)}))
@@ -122,7 +134,7 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
     for i, ((cfg, _, _), run_dir) in enumerate(zip(members, dirs)):
         env, scheme, algo = objects[i]
         tic = time.perf_counter()
-        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes))
+        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), evaluation=plan(cfg))
         summaries.append(_finish(run_dir, env, result, time.perf_counter() - tic))
         if announce:
             announce(i, summaries[-1])

@@ -1,6 +1,8 @@
 """The fused kernel: its own transcendentals are accurate, one update equals torch autograd + Adam in
 float64, and its bytes do not depend on the CPU numba compiles for."""
 
+import contextlib
+import io
 import json
 import math
 import os
@@ -104,12 +106,12 @@ print(json.dumps([[files.curve_csv_text(r.curve), r.params["flat"].tobytes().hex
 
 
 def test_bytes_do_not_depend_on_the_cpu_numba_compiles_for(tmp_path):
-    outputs = []
-    for cpu in ("host", "generic"):
-        env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path / cpu), "NUMBA_NUM_THREADS": "2"}
-        if cpu == "generic":
-            env["NUMBA_CPU_NAME"] = "generic"  # baseline x86-64: no AVX, no FMA
-        proc = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=900)
-        assert proc.returncode == 0, proc.stderr[-2000:]
-        outputs.append(json.loads(proc.stdout.strip().splitlines()[-1]))
-    assert outputs[0] == outputs[1]
+    printed = io.StringIO()
+    with contextlib.redirect_stdout(printed):  # this process: compiled for the host CPU
+        exec(SCRIPT, {})
+    host = json.loads(printed.getvalue().strip().splitlines()[-1])
+    env = {**os.environ, "NUMBA_CACHE_DIR": str(tmp_path), "NUMBA_NUM_THREADS": "2",
+           "NUMBA_CPU_NAME": "generic"}  # baseline x86-64: no AVX, no FMA
+    proc = subprocess.run([sys.executable, "-c", SCRIPT], env=env, capture_output=True, text=True, timeout=900)
+    assert proc.returncode == 0, proc.stderr[-2000:]
+    assert json.loads(proc.stdout.strip().splitlines()[-1]) == host

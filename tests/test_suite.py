@@ -43,14 +43,155 @@ def test_frozen_lake_8x8_distance_by_hand():
     assert frozen_lake_8x8.closer_to_goal_8x8(0, {}) == -1.0
     assert frozen_lake_8x8.closer_to_goal_8x8(63, {}) == 0.0
     assert frozen_lake_8x8.closer_to_goal_8x8(7, {}) == pytest.approx(-0.5)  # top-right: 7 rows from the goal
+    assert [frozen_lake_8x8.toward_goal(0, a, {}) for a in range(4)] == [0.0, 1.0, 1.0, 0.0]
+    assert frozen_lake_8x8.toward_goal(63, 2, {}) == 0.0
 
 
 @pytest.mark.parametrize("task, scheme", [("mountain_car_v0", "back"), ("acrobot", "ahead"), ("cartpole", "back"),
-                                          ("frozen_lake_8x8", "pbrs")])
+                                          ("frozen_lake_8x8", "pbrs"), ("frozen_lake_8x8", "back")])
 def test_each_task_composes_with_its_potentials_and_passes_the_checks(task, scheme):
     from composing import compose
 
     from pba_bench import build
 
-    env, built, _ = build.check(compose([f"env={task}", "algo=ac_nn", f"scheme={scheme}"]))
+    algo = "ac_tabular" if task == "frozen_lake_8x8" else "ac_nn"
+    env, built, _ = build.check(compose([f"env={task}", f"algo={algo}", f"scheme={scheme}"]))
     assert env.name == "gym" and built.potential is not None
+
+
+# --- every suite task x every algo it supports, on a tiny budget ---------------------------------
+
+def _tasks():
+    """Every conf/env preset that is not a registered env itself: the suite's tasks (a new one is
+    picked up here by its YAML alone)."""
+    from pathlib import Path
+
+    from pba_bench import cli
+    from pba_bench.envs import registry
+
+    return sorted(p.stem for p in Path(cli.config_dir(), "env").glob("*.yaml") if p.stem not in registry.ENVS)
+
+
+def _algos(task):
+    from composing import compose
+
+    from pba_bench import build, config
+    from pba_bench.errors import ConfigError
+
+    out = []
+    for algo in config.ALGO_SCHEMAS:
+        try:
+            build.check_spaces(algo, build.to_objects(compose([f"env={task}", f"algo={algo}"]))[0])
+            out.append(algo)
+        except ConfigError:
+            pass
+    return out
+
+
+CASES = [(task, algo) for task in _tasks() for algo in _algos(task)]
+
+
+def test_the_suite_has_its_four_tasks_and_frozen_lake_runs_the_tabular_learners():
+    assert _tasks() == ["acrobot", "cartpole", "frozen_lake_8x8", "mountain_car_v0"]
+    assert {"ac_tabular", "soft_q"} <= set(_algos("frozen_lake_8x8"))
+
+
+@pytest.mark.parametrize("task, algo", CASES)
+def test_each_task_trains_each_algo_it_supports_with_evaluation(tmp_path, task, algo):
+    from composing import compose
+
+    from pba_bench import config, files, runner
+
+    if algo.startswith("sb3_"):
+        pytest.importorskip("stable_baselines3")
+    schemes = config.ALGO_SCHEMES[algo]
+    for scheme in (schemes[-1], "none"):  # the richest scheme it takes, and the baseline
+        summary = runner.run(compose([f"env={task}", f"algo={algo}", f"scheme={scheme}", "episodes=2",
+                                      "env.max_episode_steps=12", "eval_every=1", "eval_episodes=2"]), tmp_path / scheme)
+        assert summary["episodes"] == 2 and summary["eval_points"] == 2
+        assert (tmp_path / scheme / files.EVAL).is_file()
+
+
+# --- FrozenLake 8x8: PBRS leaves the optimal policy alone, exactly ----------------------------
+
+def test_frozen_lake_pbrs_shifts_q_star_by_the_potential_exactly():
+    """Ng et al.'s invariance on the known model: Q*' = Q* - phi(s) for R' = R + gamma phi(s') - phi(s)
+    with phi = 0 at terminal states, so the greedy policy is the same."""
+    from pba_bench.envs import gym_env, tabular
+    from pba_bench.envs.gym_env import GymConfig
+
+    model = tabular.exact_model(gym_env.tabular_model(GymConfig(id="FrozenLake-v1", kwargs={"map_name": "8x8"})))
+    gamma = 0.99
+    live = np.ones(model.P.shape[0], dtype=bool)
+    live[list(model.terminal)] = False
+    phi = np.where(live, [frozen_lake_8x8.closer_to_goal_8x8(s, {}) for s in range(64)], 0.0)
+    shaped = model.R + gamma * model.P @ phi - phi[:, None]
+
+    def q_star(R):
+        V = np.zeros(64)
+        for _ in range(5000):
+            Q = R + gamma * model.P @ V
+            V = np.where(live, Q.max(axis=1), 0.0)
+        return Q
+
+    Q, Q_shaped = q_star(model.R), q_star(shaped)
+    assert np.abs((Q_shaped + phi[:, None] - Q)[live]).max() < 1e-10
+    def optimal_actions(q):  # actions within rounding of the best (some states have ties)
+        return q >= q.max(axis=1, keepdims=True) - 1e-9
+
+    assert np.array_equal(optimal_actions(Q_shaped[live]), optimal_actions(Q[live]))
+
+
+# --- the suite's table, by hand -----------------------------------------------------------------
+
+def test_first_quarter_return_and_env_steps_to_threshold_by_hand():
+    import pandas as pd
+
+    from pba_bench.report import suite
+
+    curve = pd.DataFrame({"env_return": [1.0, 3.0, 5.0, 7.0, 9.0, 11.0, 13.0, 15.0], "length": [10, 20, 30, 40, 50, 60, 70, 80]})
+    assert suite.first_part_return(curve) == 2.0  # the first 2 of 8 episodes
+    assert suite.env_steps_to_converge(curve, 3) == 60.0
+    assert suite.env_steps_to_converge(curve, None) == math.inf
+
+
+def test_the_table_by_hand():
+    import pandas as pd
+    from scipy import stats as sps
+
+    from pba_bench.report import stats, suite
+
+    rows = []
+    for scheme, first, conv in (("none", [0.0, 1.0, 2.0], [False, False, True]), ("pbrs", [5.0, 6.0, 7.0], [True] * 3),
+                                ("back", [0.5, 1.5, 2.5], [False, True, True])):
+        for seed, (f, c) in enumerate(zip(first, conv)):
+            rows.append({"env.id": "X-v0", "algo.name": "ac_nn", "scheme.name": scheme, "seed": seed, "converged": c,
+                         "episodes_to_converge": 4 if c else None, "env_steps": 100, "episodes": 8,
+                         "first_part_return": f, "env_steps_to_converge": 40.0 * (seed + 1) if c else math.inf,
+                         "final_eval_return": f + 1, "converge_threshold": 1.0})
+    out = suite.table(pd.DataFrame(rows)).set_index("scheme")
+    assert list(out.index) == ["none", "pbrs", "back"]
+    assert out.loc["back", "converged_pct"] == pytest.approx(200 / 3)
+    low, high = stats.wilson_interval(2, 3)
+    assert (out.loc["back", "converged_ci_low_pct"], out.loc["back", "converged_ci_high_pct"]) == (100 * low, 100 * high)
+    assert out.loc["none", "env_steps_to_threshold_median"] == math.inf  # 2 of 3 never reached it
+    assert out.loc["back", "env_steps_to_threshold_median"] == 120.0  # [80, 120, inf]: the middle one
+    assert out.loc["pbrs", "final_eval_return"] == 7.0
+    raw = [stats.compare_means(np.array(f), np.array([0.0, 1.0, 2.0]))["p_value"] for f in ([5.0, 6.0, 7.0], [0.5, 1.5, 2.5])]
+    assert [out.loc["pbrs", "p_vs_none"], out.loc["back", "p_vs_none"]] == raw
+    assert np.allclose([out.loc["pbrs", "p_vs_none_adjusted"], out.loc["back", "p_vs_none_adjusted"]],
+                       sps.false_discovery_control(raw))
+    assert min(raw[1], 1.0) <= out.loc["back", "p_vs_none_adjusted"] <= 1.0 and np.isnan(out.loc["none", "p_vs_none"])
+
+
+def test_tuning_picks_the_best_seed_averaged_return():
+    import pandas as pd
+
+    from pba_bench.report import suite
+
+    runs = pd.DataFrame({"scheme.name": ["none"] * 4 + ["pbrs"], "algo.lr_actor": [1e-3, 1e-3, 1e-4, 1e-4, 1e-2],
+                         "algo.lr_critic": [1e-2] * 5, "mean_return_all": [1.0, 5.0, 2.0, 3.0, 99.0]})
+    keys, scores = suite.tuning_scores(runs)
+    assert keys == ["algo.lr_actor", "algo.lr_critic"]
+    best = scores.loc[scores["score"].idxmax()]
+    assert (best["algo.lr_actor"], best["score"], best["seeds"]) == (1e-3, 3.0, 2)  # pbrs never counts

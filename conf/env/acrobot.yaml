@@ -1,4 +1,5 @@
-# Suite task (issue 16, in progress): gymnasium's Acrobot-v1 with its default potentials.
+# Suite task (scripts/suite.sh): gymnasium's Acrobot-v1 with its default potentials.
+# Threshold -100 (registered): -1 per step, 500-step limit; 150 episodes is <= 75,000 env steps.
 defaults:
   - gym
   - _self_
@@ -6,3 +7,4 @@ defaults:
 id: Acrobot-v1
 state_potential: pba_bench.suite.acrobot:tip_height
 action_potential: pba_bench.suite.acrobot:torque_along_swing
+default_episodes: 150  # the suite's budget for this task

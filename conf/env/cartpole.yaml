@@ -1,4 +1,5 @@
-# Suite task (issue 16, in progress): gymnasium's CartPole-v1 with its default potentials.
+# Suite task (scripts/suite.sh): gymnasium's CartPole-v1 with its default potentials.
+# Threshold 475 (registered): +1 per step, 500-step limit; 400 episodes is <= 200,000 env steps.
 defaults:
   - gym
   - _self_
@@ -6,3 +7,4 @@ defaults:
 id: CartPole-v1
 state_potential: pba_bench.suite.cartpole:upright
 action_potential: pba_bench.suite.cartpole:push_under_the_lean
+default_episodes: 400  # the suite's budget for this task

@@ -44,7 +44,7 @@ from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
 from pba_bench.errors import BatchMismatchError
-from pba_bench.trainers import fused
+from pba_bench.trainers import evaluation as evaluation_, fused
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.trainers.spaces import ActionHead, action_head, observation_encoder
 
@@ -215,16 +215,39 @@ class FusedNets:
         """Agent i's parameters, in the layout above."""
         return self.p[i].copy()
 
+    def policy_outputs(self, i: int, x: np.ndarray) -> np.ndarray:
+        """Agent i's policy outputs (logits, or means then pre-softplus scales) for encoded
+        observations ``x`` (k, width): plain numpy (evaluation only; training uses ``fused``)."""
+        row = self.p[i]
+        h = np.asarray(x, row.dtype)
+        last = len(self.policy_sizes) - 2
+        for layer, (fin, fout) in enumerate(zip(self.policy_sizes[:-1], self.policy_sizes[1:])):
+            w = row[self.pi_w[layer]:self.pi_w[layer] + fin * fout].reshape(fin, fout)
+            h = h @ w + row[self.pi_b[layer]:self.pi_b[layer] + fout]
+            if layer < last:  # tanh between layers, none after the output layer
+                h = np.tanh(h)
+        return h
 
-def train_batch(env, members: list[Member], episodes: int,
-                on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
+
+def deterministic_policy(nets: FusedNets, i: int, encode: Callable, head: ActionHead) -> Callable:
+    """Agent i's evaluation policy, obs batch -> env actions: the argmax logit (Discrete) or the
+    Gaussian's mean clipped to the bounds (Box)."""
+    def act(obs: np.ndarray) -> np.ndarray:
+        out = nets.policy_outputs(i, encode(obs))
+        return head.env_actions(np.argmax(out, axis=1) if head.kind == "categorical" else out[:, :head.n])
+    return act
+
+
+def train_batch(env, members: list[Member], episodes: int, on_progress: Callable[[int], None] | None = None,
+                evaluation: evaluation_.Plan | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
 
     Members share ``hidden`` and ``dtype`` (``BatchMismatchError`` naming the key otherwise); each
     has its own seed, scheme, learning rates and gamma. Per lockstep the learning happens in two
     compiled calls (``fused.update`` for every active agent, ``fused.sample`` for the actions);
     Python steps the env and evaluates potentials. A member whose loss term turns non-finite
-    stops with status ``diverged``; its parameters keep their last finite values.
+    stops with status ``diverged``; its parameters keep their last finite values. ``evaluation``
+    (a ``Plan``) runs each member's evaluation episodes after its due training episodes.
     """
     n = len(members)
     algo0 = members[0].algo
@@ -273,6 +296,9 @@ def train_batch(env, members: list[Member], episodes: int,
     status = ["ok"] * n
     done_episodes = np.zeros(n, dtype=np.int64)
     curves = [empty_curve(CURVE_COLUMNS + stats.columns) for _ in members]
+    plan = evaluation or evaluation_.Plan()
+    recorders = [evaluation_.Recorder(plan, episodes, m.seed) for m in members]
+    steps_done = np.zeros(n, dtype=np.int64)
     ep_ret, ep_shaped = np.zeros(n), np.zeros(n)
     envs.reset(everyone)
     obs = envs.observe()
@@ -322,6 +348,10 @@ def train_batch(env, members: list[Member], episodes: int,
                 c[column].append(value)
             ep_ret[i] = ep_shaped[i] = 0.0
             done_episodes[i] += 1
+            steps_done[i] += length
+            if recorders[i].due(int(done_episodes[i])):  # with the parameters after this step's update
+                recorders[i].record(env, int(done_episodes[i]), int(steps_done[i]),
+                                    deterministic_policy(nets, i, encode, head), head.for_env)
             if done_episodes[i] >= episodes:
                 active[i] = False
             else:
@@ -344,13 +374,13 @@ def train_batch(env, members: list[Member], episodes: int,
     for i, c in enumerate(curves):
         curve = curve_arrays(c)
         results.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=status[i],
-                                 params={"flat": nets.flat(i)}))
+                                 params={"flat": nets.flat(i)}, evaluation=recorders[i].table()))
     return results
 
 def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
-          on_progress: Callable[[int], None] | None = None) -> RunResult:
+          on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
     """One run: the batched trainer with a batch of one."""
-    return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress)[0]
+    return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress, evaluation)[0]
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,

@@ -35,6 +35,7 @@ from pba_bench import potentials, shaping
 from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
+from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
@@ -111,7 +112,7 @@ def _first_action(env, scheme: potentials.Scheme) -> int:
 
 
 def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
-          on_progress: Callable[[int], None] | None = None) -> RunResult:
+          on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
     """Train tabular AC-PBA for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
 
     Compiled when the env has a tabular model (its spec's ``tabular_model``: the gridworld and
@@ -122,7 +123,7 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     env_spec = registry.spec(env.name)
     model = env_spec.tabular_model(env) if env_spec.tabular_model else None
     if model is None:
-        return train_reference(env, scheme, algo, seed, episodes, on_progress=on_progress)
+        return train_reference(env, scheme, algo, seed, episodes, on_progress=on_progress, evaluation=evaluation)
     phi_s, phi_sa = registry.potential_tables(env, scheme.potential, model)
     rng = np.random.default_rng(seed)
     theta = np.zeros((model.n_obs, model.n_actions))
@@ -131,21 +132,26 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     chunk = max(1, -(-episodes // CHUNKS))
     m = model
     steps = registry.time_limit(env)
-    for first in range(0, episodes, chunk):
-        count = min(chunk, episodes - first)
+    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
                       m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps, phi_s,
                       phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
                       ACTOR_UPDATES.index(algo.actor_update), _first_action(env, scheme), scheme.terminal_potential)
+        if recorder.due(first + count):
+            recorder.record(env, first + count, int(curve["length"][:first + count].sum()),
+                            evaluation_.greedy_table_policy(theta))
         if on_progress is not None:
             on_progress(first + count)
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V},
+                     evaluation=recorder.table())
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
                     on_step: Callable[..., None] | None = None,
-                    on_progress: Callable[[int], None] | None = None) -> RunResult:
+                    on_progress: Callable[[int], None] | None = None,
+                    evaluation: evaluation_.Plan | None = None) -> RunResult:
     """The same algorithm as a plain Python loop over the env's ``gymnasium.make`` (its spec's ``make``).
 
     The correctness oracle for the compiled loop, and the trainer of finite envs without a tabular
@@ -176,6 +182,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
         return pot(o, info, a)
 
     curve = zero_curve(episodes)
+    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
     o, info = gym_env.reset(seed=seed)
     rng = gym_env.unwrapped.np_random
     tenth = max(1, episodes // 10)
@@ -215,7 +222,10 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
             phi_prev = phi_sa
             o, a = o2, a2
         set_row(curve, ep, ret, shaped_ret, t, terminated)
+        if recorder.due(ep + 1):
+            recorder.record(env, ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta))
         if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
             on_progress(ep + 1)
     gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V})
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V},
+                     evaluation=recorder.table())

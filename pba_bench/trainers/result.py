@@ -49,10 +49,12 @@ def curve_arrays(lists: dict[str, list]) -> dict[str, np.ndarray]:
 class RunResult:
     """Per-episode curve columns (in file order), env steps taken, final parameters and a status.
 
-    ``status`` is ``"ok"`` or ``"diverged"`` (a non-finite loss or value stopped training).
+    ``status`` is ``"ok"`` or ``"diverged"`` (a non-finite loss or value stopped training);
+    ``evaluation`` the evaluation points' columns (``pba_bench.trainers.evaluation``), None without.
     """
 
     curve: dict[str, np.ndarray]
     env_steps: int
     params: dict[str, np.ndarray] = field(default_factory=dict)
     status: str = "ok"
+    evaluation: dict[str, np.ndarray] | None = None

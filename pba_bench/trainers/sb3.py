@@ -18,6 +18,7 @@ import numpy as np
 from pba_bench import potentials
 from pba_bench.config import SB3_CLASSES, Sb3Config
 from pba_bench.envs import registry
+from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.wrappers import LookBackAdvice, PotentialShaping
 
@@ -68,11 +69,13 @@ def make_env(env_cfg, scheme: potentials.Scheme, gamma: float) -> EpisodeRecorde
 
 
 def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, episodes: int,
-          on_progress: Callable[[int], None] | None = None) -> RunResult:
+          on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
     """Train SB3 A2C/PPO (``algo.name``) until ``episodes`` episodes have ended; one curve row each.
 
     ``algo.hyperparams`` go to the SB3 constructor (its defaults otherwise); ``algo.gamma`` is both
     the learner's discount and the wrappers'. Deterministic for a seed on one machine (CPU).
+    ``evaluation``: after each due episode, ``model.predict(obs, deterministic=True)`` on the
+    evaluation envs (unshaped; the model as it is then, between its own updates).
     """
     import stable_baselines3
     import torch
@@ -81,14 +84,20 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     scheme = potentials.as_scheme(scheme, env)
     recorder = make_env(env, scheme, algo.gamma)
     tenth = max(1, episodes // 10)
+    recorder_eval = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
 
     class StopAfterEpisodes(BaseCallback):
         def __init__(self):
             super().__init__()
             self.reported = 0
+            self.evaluated = 0
 
         def _on_step(self) -> bool:
             done = recorder.episodes
+            if done > self.evaluated and recorder_eval.due(done):
+                self.evaluated = done
+                recorder_eval.record(env, done, int(sum(recorder.curve["length"])),
+                                     lambda obs: self.model.predict(obs, deterministic=True)[0])
             if on_progress is not None and done // tenth > self.reported // tenth:
                 self.reported = done
                 on_progress(done)
@@ -103,4 +112,4 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     finally:
         torch.set_num_threads(threads)
     curve = curve_arrays(recorder.curve)
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()))
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), evaluation=recorder_eval.table())

@@ -24,6 +24,7 @@ from pba_bench.config import SoftQConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
+from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100
@@ -95,7 +96,7 @@ def observation_potential(env, scheme: potentials.Scheme) -> np.ndarray:
 
 def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
-          record: bool = False) -> RunResult:
+          record: bool = False, evaluation: evaluation_.Plan | None = None) -> RunResult:
     """Train tabular soft Q-learning. ``record`` keeps every update (obs, action, lr*delta) in ``params``.
 
     Compiled when the env has a tabular model, the plain loop (``train_reference``) otherwise.
@@ -108,7 +109,7 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     if model is None:
         if record:
             raise ConfigError(f"env={env.name}: recording soft-Q updates needs a compiled tabular model")
-        return train_reference(env, scheme, algo, seed, episodes, on_progress, terminal_potential)
+        return train_reference(env, scheme, algo, seed, episodes, on_progress, terminal_potential, evaluation)
     rng = np.random.default_rng(seed)
     phi_s, _ = registry.potential_tables(env, scheme.potential if scheme.name == "pbrs" else None, model)
     Q = np.zeros((model.n_obs, model.n_actions))
@@ -122,23 +123,27 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     chunk = max(1, -(-episodes // CHUNKS))
     k = 0
     m = model
-    for first in range(0, episodes, chunk):
-        count = min(chunk, episodes - first)
+    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
                           m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps,
                           phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
                           trace_o, trace_a, trace_dq, k)
+        if recorder.due(first + count):
+            recorder.record(env, first + count, int(curve["length"][:first + count].sum()),
+                            evaluation_.greedy_table_policy(Q))
         if on_progress is not None:
             on_progress(first + count)
     params = {"Q": Q}
     if record:
         params.update(trace_obs=trace_o[:k], trace_action=trace_a[:k], trace_dq=trace_dq[:k])
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params)
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table())
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
-                    on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0) -> RunResult:
+                    on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
+                    evaluation: evaluation_.Plan | None = None) -> RunResult:
     """Soft Q-learning as a plain loop over the env's ``gymnasium.make``: the oracle for the compiled
     loop and the trainer of finite envs without a tabular model. One Generator per run
     (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
@@ -156,6 +161,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
     boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
     code = shaping.scheme_id(scheme.name)
     curve = zero_curve(episodes)
+    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
     tenth = max(1, episodes // 10)
     for ep in range(episodes):
         if ep:
@@ -177,10 +183,12 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
                 break
             o, phi = o2, phi_next
         set_row(curve, ep, ret, shaped_ret, t, terminated)
+        if recorder.due(ep + 1):
+            recorder.record(env, ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q))
         if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
             on_progress(ep + 1)
     gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q})
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q}, evaluation=recorder.table())
 
 
 def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,

@@ -1,0 +1,186 @@
+"""The suite's one table, its figures and its learning-rate choice (``scripts/suite.sh``).
+
+``python -m pba_bench.report.suite table DIR... --out OUT``: one row per (env id, algo, scheme) over
+every complete run under the folders: runs; converged % with a Wilson 95 % CI (the env's rule);
+median env steps to the threshold (a run that never reached it counts as more than its budget);
+mean env return over the first quarter of training episodes with a bootstrap 95 % CI; the final
+evaluation's mean return (``eval.csv``'s last point) with a bootstrap CI; and each scheme's
+two-sided permutation-test p-value against ``none`` (same env and algo) on the first-quarter
+return, adjusted for every comparison in the table at once (Benjamini-Hochberg,
+``scipy.stats.false_discovery_control``). Writes ``table.md``, ``table.csv`` and one
+``<env id>.png`` per env (a panel per algo, a line per scheme).
+
+``python -m pba_bench.report.suite tune DIR --out FILE``: the learning rates (``algo.lr_actor`` and
+``algo.lr_critic``, or soft-Q's ``algo.lr`` and temperature ``algo.alpha``) of the ``scheme=none`` runs with the highest mean env return over
+all their training episodes, averaged over seeds, as YAML.
+"""
+
+from __future__ import annotations
+
+import argparse
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats as sps
+
+from pba_bench import files
+from pba_bench.report import figures, stats
+from pba_bench.report.collect import Collection, collect
+
+ROW_KEYS = ("env.id", "algo.name", "scheme.name")
+SCHEME_ORDER = ("none", "pbrs", "ahead", "back")
+FIRST_PART = 0.25  # share of the training episodes whose mean return measures early learning
+TUNABLE_KEYS = ("algo.lr_actor", "algo.lr_critic", "algo.lr", "algo.alpha")  # whichever the algo has
+
+
+def first_part_return(curve: pd.DataFrame) -> float:
+    """Mean env return over the first ``FIRST_PART`` of a run's episodes (at least one)."""
+    n = max(1, int(len(curve) * FIRST_PART))
+    return float(curve["env_return"].to_numpy(float)[:n].mean())
+
+
+def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge) -> float:
+    """Env steps taken by the end of episode ``episodes_to_converge`` (inf if it never converged)."""
+    if episodes_to_converge is None or not np.isfinite(float(episodes_to_converge)):
+        return np.inf
+    return float(curve["length"].to_numpy(np.int64)[:int(episodes_to_converge)].sum())
+
+
+def per_run(col: Collection) -> pd.DataFrame:
+    """The runs with the suite's per-run measures added (runs without a curve left out)."""
+    runs = col.runs[col.runs["run"].isin(col.curves)].copy()
+    runs["first_part_return"] = [first_part_return(col.curves[r]) for r in runs["run"]]
+    runs["env_steps_to_converge"] = [env_steps_to_converge(col.curves[r], e)
+                                     for r, e in zip(runs["run"], runs["episodes_to_converge"])]
+    if "final_eval_return" not in runs:
+        runs["final_eval_return"] = np.nan
+    return runs
+
+
+def _order(runs: pd.DataFrame) -> pd.DataFrame:
+    rank = {s: i for i, s in enumerate(SCHEME_ORDER)}
+    return runs.assign(_rank=runs["scheme.name"].map(rank)).sort_values(["env.id", "algo.name", "_rank"])
+
+
+def table(runs: pd.DataFrame) -> pd.DataFrame:
+    """One row per (env id, algo, scheme) of ``per_run``'s runs; see the module docstring."""
+    rows = []
+    for (env_id, algo, scheme), g in _order(runs).groupby(list(ROW_KEYS), sort=False):
+        verdicts = g["converged"].dropna().astype(bool)
+        low, high = stats.wilson_interval(int(verdicts.sum()), len(verdicts)) if len(verdicts) else (np.nan, np.nan)
+        steps = np.percentile(g["env_steps_to_converge"].to_numpy(float), 50, method="lower")
+        first = g["first_part_return"].to_numpy(float)
+        f_low, f_high = stats.bootstrap_mean_ci(first)
+        final = g["final_eval_return"].to_numpy(float)
+        e_low, e_high = stats.bootstrap_mean_ci(final) if np.isfinite(final).all() else (np.nan, np.nan)
+        base = runs[(runs["env.id"] == env_id) & (runs["algo.name"] == algo) & (runs["scheme.name"] == "none")]
+        p = (stats.compare_means(first, base["first_part_return"].to_numpy(float))["p_value"]
+             if scheme != "none" and len(base) else np.nan)
+        rows.append({"env": env_id, "algo": algo, "scheme": scheme, "runs": len(g), "episodes": int(g["episodes"].max()),
+                     "env_steps_median": float(g["env_steps"].median()),
+                     "converged_pct": 100 * verdicts.mean() if len(verdicts) else np.nan,
+                     "converged_ci_low_pct": 100 * low, "converged_ci_high_pct": 100 * high,
+                     "threshold": float(g["converge_threshold"].iloc[0]) if "converge_threshold" in g else np.nan,
+                     "env_steps_to_threshold_median": float(steps),
+                     "first_part_return": float(first.mean()), "first_part_ci_low": f_low, "first_part_ci_high": f_high,
+                     "final_eval_return": float(final.mean()), "final_eval_ci_low": e_low, "final_eval_ci_high": e_high,
+                     "p_vs_none": p})
+    out = pd.DataFrame(rows)
+    tested = out["p_vs_none"].notna()
+    out["p_vs_none_adjusted"] = np.nan
+    if tested.any():
+        out.loc[tested, "p_vs_none_adjusted"] = sps.false_discovery_control(out.loc[tested, "p_vs_none"].to_numpy())
+    return out
+
+
+def _steps(value: float, budget: float) -> str:
+    return f"> {budget:,.0f} (budget)" if not np.isfinite(value) else f"{value:,.0f}"
+
+
+def markdown(out: pd.DataFrame) -> str:
+    """The table as Markdown, one block of rows per env."""
+    head = ["env", "algo", "scheme", "runs", "episodes (median env steps)", "converged (95 % Wilson CI)",
+            "median env steps to threshold", "mean return, first quarter (95 % CI)", "final eval return (95 % CI)",
+            "p vs none (BH-adjusted)"]
+    lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
+    for _, r in out.iterrows():
+        conv = (f"{r.converged_pct:.0f} % ({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f})"
+                if np.isfinite(r.converged_pct) else "n/a")
+        final = (f"{r.final_eval_return:.1f} ({r.final_eval_ci_low:.1f}, {r.final_eval_ci_high:.1f})"
+                 if np.isfinite(r.final_eval_return) else "—")
+        p = "—" if not np.isfinite(r.p_vs_none) else f"{r.p_vs_none_adjusted:.3f}"
+        lines.append("| " + " | ".join([
+            r.env, r.algo, r.scheme, str(r.runs), f"{r.episodes} ({r.env_steps_median:,.0f})", conv,
+            _steps(r.env_steps_to_threshold_median, r.env_steps_median),
+            f"{r.first_part_return:.1f} ({r.first_part_ci_low:.1f}, {r.first_part_ci_high:.1f})", final, p]) + " |")
+    return "\n".join(lines) + "\n"
+
+
+def write_table(dirs: list[Path], out_dir: Path) -> list[Path]:
+    """``table.md``, ``table.csv`` and a figure per env for every complete run under ``dirs``."""
+    out_dir = Path(out_dir)
+    out_dir.mkdir(parents=True, exist_ok=True)
+    col = collect(dirs)
+    runs = per_run(col)
+    out = table(runs)
+    files.write_atomic(out_dir / "table.csv", out.to_csv(index=False, lineterminator="\n"))
+    files.write_atomic(out_dir / "table.md", markdown(out))
+    written = [out_dir / "table.csv", out_dir / "table.md"]
+    for env_id, env_runs in _order(runs).groupby("env.id", sort=False):
+        panels, titles = {}, {}
+        for algo, g in env_runs.groupby("algo.name", sort=False):
+            panels[algo] = figures.curve_bands(g, col.curves, ["scheme.name"])
+            titles[algo] = f"{env_id}, {algo} ({len(g)} runs)"
+        path = out_dir / f"{env_id}.png"
+        figures.plot_curves(panels, titles, path)
+        written.append(path)
+    return written
+
+
+def tuning_scores(runs: pd.DataFrame) -> tuple[list[str], pd.DataFrame]:
+    """(the learning-rate keys the runs have, one row per candidate: its seed-averaged mean env return
+    over all training episodes ``score`` and ``seeds``), from ``scheme=none`` runs of one env and algo
+    with a ``mean_return_all`` column; ``ValueError`` if there are none."""
+    none = runs[runs["scheme.name"] == "none"]
+    keys = [k for k in TUNABLE_KEYS if k in none and none[k].notna().all()]
+    if none.empty or not keys:
+        raise ValueError("no scheme=none runs with learning rates to choose from")
+    scores = none.groupby(keys)["mean_return_all"].agg(score="mean", seeds="count").reset_index()
+    return keys, scores
+
+
+def write_tuned(dirs: list[Path], out: Path) -> str:
+    """Choose the learning rates of the runs under ``dirs`` (the best ``tuning_scores`` candidate;
+    ties: the first in sorted order) and write them as YAML, every candidate's score in comments;
+    returns the text."""
+    col = collect(dirs)
+    runs = col.runs[col.runs["run"].isin(col.curves)].copy()
+    runs["mean_return_all"] = [float(col.curves[r]["env_return"].mean()) for r in runs["run"]]
+    keys, scores = tuning_scores(runs)
+    best = scores.loc[scores["score"].idxmax()]
+    names = [k.split(".", 1)[1] for k in keys]
+    lines = ["# " + " ".join(f"{n}={row[k]:g}" for n, k in zip(names, keys))
+             + f": mean return {row.score:.4f} ({int(row.seeds)} seeds)" for _, row in scores.iterrows()]
+    text = ("# scheme=none only; the highest seed-averaged mean env return over all training episodes wins\n"
+            + "\n".join(lines) + "\n" + "".join(f"{n}: {best[k]:g}\n" for n, k in zip(names, keys)))
+    files.write_atomic(Path(out), text)
+    return text
+
+
+def main(argv: list[str] | None = None) -> None:
+    """``table DIR... --out OUT`` or ``tune DIR... --out FILE`` (see the module docstring)."""
+    parser = argparse.ArgumentParser(prog="python -m pba_bench.report.suite", description=__doc__.splitlines()[0])
+    parser.add_argument("what", choices=("table", "tune"))
+    parser.add_argument("dirs", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args(argv)
+    if args.what == "table":
+        for path in write_table(args.dirs, args.out):
+            print(path)
+    else:
+        print(write_tuned(args.dirs, args.out), end="")
+
+
+if __name__ == "__main__":
+    main()

@@ -1,0 +1,111 @@
+"""Evaluation episodes: every ``every`` training episodes, ``episodes`` episodes with the greedy
+(Discrete: argmax) or mean (Box) action, on envs of their own.
+
+Evaluation never touches what training draws or updates: its envs are separate ``make()`` envs,
+reset with seeds of their own (``seeds``: the same m seeds at every evaluation point of a run, so
+successive points differ only by the policy), and the policy is read, never sampled. A run's
+training curve is therefore the same bytes with evaluation on or off (tested).
+
+``eval.csv`` has one row per evaluation point: ``episode`` (training episodes done),
+``env_steps`` (training env steps done), ``return_mean`` and ``return_std`` (population std) of the
+env return over the m episodes, ``length_mean``, ``terminated_share``.
+"""
+
+from __future__ import annotations
+
+from collections.abc import Callable
+from dataclasses import dataclass
+
+import numpy as np
+
+from pba_bench.envs import registry
+from pba_bench.envs.vector import GymBatch
+
+COLUMNS = ("episode", "env_steps", "return_mean", "return_std", "length_mean", "terminated_share")
+
+
+@dataclass(frozen=True)
+class Plan:
+    """``every``: training episodes between evaluation points (0: no evaluation); ``episodes``: m per point."""
+
+    every: int = 0
+    episodes: int = 10
+
+    def due(self, done: int, total: int) -> bool:
+        """Whether an evaluation point falls after ``done`` of ``total`` training episodes: every
+        ``every``-th, and the last one (so a run always ends with a final evaluation)."""
+        return self.every > 0 and done > 0 and (done % self.every == 0 or done == total)
+
+    def points(self, total: int) -> list[int]:
+        """The training-episode counts after which evaluations happen, in order."""
+        return [d for d in range(1, total + 1) if self.due(d, total)]
+
+
+def segments(total: int, chunk: int, plan: Plan) -> list[tuple[int, int]]:
+    """(first, count) pieces of ``total`` episodes for a compiled loop that returns to Python every
+    ``chunk`` episodes and at each evaluation point (where it stops does not change what it computes)."""
+    ends = sorted({*range(chunk, total, chunk), *plan.points(total), total})
+    return [(start, end - start) for start, end in zip([0, *ends[:-1]], ends)]
+
+
+def seeds(run_seed: int, m: int) -> list[int]:
+    """The evaluation envs' reset seeds of a run: a stream of its own (``SeedSequence([seed, 2])``)."""
+    return [int(s) for s in np.random.SeedSequence([run_seed, 2]).generate_state(m)]
+
+
+def run_episodes(env_cfg, act: Callable[[np.ndarray], np.ndarray], run_seed: int, m: int,
+                 for_env: Callable = lambda a: a) -> dict[str, np.ndarray]:
+    """m episodes of the env (its spec's ``make``), one per evaluation seed, stepped together;
+    ``act(obs batch) -> actions batch`` is the deterministic policy; ``for_env`` turns one action
+    into what ``env.step`` takes. Returns per-episode ``return``, ``length``, ``terminated``."""
+    env_spec = registry.spec(env_cfg.name)
+    batch = GymBatch(lambda: env_spec.make(env_cfg), seeds(run_seed, m), for_env)
+    try:
+        everyone = np.arange(m)
+        batch.reset(everyone)
+        active = np.ones(m, dtype=bool)
+        total, length, terminated = np.zeros(m), np.zeros(m, np.int64), np.zeros(m, dtype=bool)
+        obs = batch.observe()
+        while active.any():
+            obs, reward, term, trunc = batch.step(act(obs), active)
+            total += np.where(active, reward, 0.0)
+            length += active
+            ended = active & (term | trunc)
+            terminated |= ended & term
+            active &= ~ended
+        return {"return": total, "length": length, "terminated": terminated}
+    finally:
+        batch.close()
+
+
+class Recorder:
+    """One run's evaluation points, in ``COLUMNS`` order."""
+
+    def __init__(self, plan: Plan, total_episodes: int, run_seed: int):
+        self.plan, self.total, self.run_seed = plan, total_episodes, run_seed
+        self.rows: list[tuple] = []
+
+    def due(self, done: int) -> bool:
+        """``plan.due`` for this run's budget."""
+        return self.plan.due(done, self.total)
+
+    def record(self, env_cfg, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
+               for_env: Callable = lambda a: a) -> None:
+        """Run the m episodes of the point after ``done`` training episodes (``env_steps`` steps)."""
+        out = run_episodes(env_cfg, act, self.run_seed, self.plan.episodes, for_env)
+        self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
+                          float(out["length"].mean()), float(out["terminated"].mean())))
+
+    def table(self) -> dict[str, np.ndarray] | None:
+        """The recorded points as columns (``episode``, ``env_steps`` int64), or None without evaluation."""
+        if self.plan.every == 0:
+            return None
+        cols = list(zip(*self.rows)) if self.rows else [[] for _ in COLUMNS]
+        return {k: np.asarray(v, dtype=np.int64 if k in ("episode", "env_steps") else np.float64)
+                for k, v in zip(COLUMNS, cols)}
+
+
+def greedy_table_policy(table: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:
+    """The argmax (first on ties) of a tabular trainer's table row per observation index."""
+    best = np.argmax(table, axis=1)
+    return lambda obs: best[np.asarray(obs, np.int64).reshape(-1)]

@@ -1,0 +1,57 @@
+#!/usr/bin/env bash
+# The shaping suite: does advice help on classic sparse-reward tasks? One command, into outputs/suite/.
+#   1. learning rates per task and algo from scheme=none runs only (seeds 100-102, apart from the suite's
+#      seeds), the best seed-averaged mean return over all training episodes: tuning/<task>_<algo>.yaml;
+#   2. ac_nn with those rates x none, pbrs, ahead, back x 10 seeds on MountainCar-v0, Acrobot-v1 and
+#      CartPole-v1; ac_tabular (4 schemes) and soft_q (none, pbrs) x 10 seeds on FrozenLake 8x8;
+#   3. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three;
+#   4. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the MANIFEST.
+# Budgets are each task's env.default_episodes (conf/env/<task>.yaml); evaluation episodes (greedy
+# / mean action) every tenth of the budget. Resumes if interrupted. Both cores.
+#   bash scripts/suite.sh            # long-running
+set -euo pipefail
+cd "$(dirname "$0")/.."
+OUT=${OUT:-outputs/suite}
+start=$(date +%s)
+L=hydra/launcher=parallel
+# task : its neural algos' eval_every : eval_episodes
+NEURAL="mountain_car_v0:30:10 acrobot:20:10 cartpole:40:10"
+
+lr() {  # the tuned value of a key, from tuning/<task>_<algo>.yaml
+  python -c "import sys, yaml; print(yaml.safe_load(open(sys.argv[1]))[sys.argv[2]])" "$OUT/tuning/$1.yaml" "$2"
+}
+
+for spec in $NEURAL; do
+  IFS=: read -r task every m <<< "$spec"
+  pba-bench -m $L env=$task algo=ac_nn scheme=none seed=100-102 algo.lr_actor=1e-4,3e-4,1e-3,3e-3 \
+    algo.lr_critic=1e-3,3e-3 batch_size=12 hydra.sweep.dir=$OUT/tuning/${task}_ac_nn
+  python -m pba_bench.report.suite tune $OUT/tuning/${task}_ac_nn --out $OUT/tuning/${task}_ac_nn.yaml
+  pba-bench -m $L env=$task algo=ac_nn scheme=none,pbrs,ahead,back seed=0-9 eval_every=$every eval_episodes=$m \
+    algo.lr_actor=$(lr ${task}_ac_nn lr_actor) algo.lr_critic=$(lr ${task}_ac_nn lr_critic) batch_size=20 \
+    hydra.sweep.dir=$OUT/$task/ac_nn
+done
+
+# FrozenLake 8x8 (tabular): its own rates for both tabular learners, and soft-Q's temperature alpha
+# (how much its entropy bonus weighs against the lake's one reward of 1); 100 evaluation episodes a point.
+pba-bench -m $L env=frozen_lake_8x8 algo=ac_tabular scheme=none seed=100-102 algo.lr_actor=0.05,0.2,0.5 \
+  algo.lr_critic=0.01,0.05,0.2 hydra.sweep.dir=$OUT/tuning/frozen_lake_8x8_ac_tabular
+python -m pba_bench.report.suite tune $OUT/tuning/frozen_lake_8x8_ac_tabular --out $OUT/tuning/frozen_lake_8x8_ac_tabular.yaml
+pba-bench -m $L env=frozen_lake_8x8 algo=soft_q scheme=none seed=100-102 algo.lr=0.1,0.3 algo.alpha=0.01,0.05,0.2 \
+  hydra.sweep.dir=$OUT/tuning/frozen_lake_8x8_soft_q
+python -m pba_bench.report.suite tune $OUT/tuning/frozen_lake_8x8_soft_q --out $OUT/tuning/frozen_lake_8x8_soft_q.yaml
+pba-bench -m $L env=frozen_lake_8x8 algo=ac_tabular scheme=none,pbrs,ahead,back seed=0-9 eval_every=300 \
+  eval_episodes=100 algo.lr_actor=$(lr frozen_lake_8x8_ac_tabular lr_actor) \
+  algo.lr_critic=$(lr frozen_lake_8x8_ac_tabular lr_critic) hydra.sweep.dir=$OUT/frozen_lake_8x8/ac_tabular
+pba-bench -m $L env=frozen_lake_8x8 algo=soft_q scheme=none,pbrs seed=0-9 eval_every=300 eval_episodes=100 \
+  algo.lr=$(lr frozen_lake_8x8_soft_q lr) algo.alpha=$(lr frozen_lake_8x8_soft_q alpha) hydra.sweep.dir=$OUT/frozen_lake_8x8/soft_q
+
+# Stable-Baselines3 with its defaults. batch_size=5: one job per (algo, scheme), both workers busy.
+for spec in $NEURAL; do
+  IFS=: read -r task every m <<< "$spec"
+  pba-bench -m $L env=$task algo=sb3_a2c,sb3_ppo scheme=none,pbrs,back seed=0-4 eval_every=$every \
+    eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3
+done
+
+python -m pba_bench.report.suite table $OUT/mountain_car_v0 $OUT/acrobot $OUT/cartpole $OUT/frozen_lake_8x8 --out $OUT
+python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/suite.sh"
+echo "done in $(( $(date +%s) - start ))s"
