@@ -7,7 +7,8 @@
 #   3. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three;
 #   4. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the MANIFEST.
 # Budgets are each task's env.default_episodes (conf/env/<task>.yaml); evaluation episodes (greedy
-# / mean action) every tenth of the budget. Resumes if interrupted. Both cores.
+# / mean action) every $every episodes below and after the last. Resumes if interrupted. Both cores.
+# Never edit this file while it runs: bash reads it as it goes.
 #   bash scripts/suite.sh            # long-running
 set -euo pipefail
 cd "$(dirname "$0")/.."

@@ -69,10 +69,31 @@ def test_multirun_of_four(tmp_path):
     assert counters == ["[1/4]", "[2/4]", "[3/4]", "[4/4]"]
 
 
+# Errors that Hydra or the CLI itself raises (groups, the seed-range rewrite, struct keys, a
+# multirun): through the CLI, one line on stderr and nothing trained.
 @pytest.mark.parametrize("args, key", [
     (["scheme=foo"], "scheme=foo"),
     (["env=nope"], "env=nope"),
     (["algo=nope"], "algo=nope"),
+    (["scheme.potential_kwargs.u1=0.2"], "use +scheme.potential_kwargs.u1=0.2"),  # a new dict key needs +
+    (["seed=1.5"], "seed=1.5"),
+    (["seed=abc"], "seed=abc"),
+    (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
+])
+def test_bad_input_is_one_line_before_training(tmp_path, args, key):
+    flags = [a for a in args if a.startswith("-")]
+    proc = cli(tmp_path, *flags, *TINY, *[a for a in args if a not in flags], check=False)
+    assert proc.returncode != 0
+    lines = proc.stderr.strip().splitlines()
+    assert len(lines) == 1 and key in lines[0], proc.stderr
+    assert "Traceback" not in proc.stderr
+    assert not proc.stdout.strip(), proc.stdout  # and no other error line on stdout (e.g. from a logger)
+    assert not list(tmp_path.rglob("curve.csv"))  # nothing trained, not even the valid p_jump=0.1
+
+
+# Errors of the checks every run passes before training (build.check, whose PbaBenchError the CLI
+# prints as one line, as above): in-process, seconds each saved.
+@pytest.mark.parametrize("args, key", [
     (["env.p_jump=1.5"], "env.p_jump=1.5"),
     (["env.p_jump=-0.1"], "env.p_jump=-0.1"),
     (["algo.lr_actor=0"], "algo.lr_actor=0"),
@@ -87,13 +108,9 @@ def test_multirun_of_four(tmp_path):
      "scheme.potential=pba_bench.paper_potentials:puddle_jump_pbrs"),
     (["+scheme.potential_kwargs.bogus=1"], "scheme.potential=pba_bench.paper_potentials:puddle_jump_pba"),
     (["scheme.potential=math:pi"], "scheme.potential=math:pi"),  # not callable
-    (["scheme.potential_kwargs.u1=0.2"], "use +scheme.potential_kwargs.u1=0.2"),  # a new dict key needs +
     (["algo=sb3_a2c", "scheme=ahead"], "scheme=ahead"),
     (["algo=sb3_a2c", "+algo.hyperparams.seed=3"], "algo.hyperparams.seed=3"),
     (["algo=sb3_a2c", "+algo.hyperparams.n_step=3"], "n_step"),
-    (["seed=1.5"], "seed=1.5"),
-    (["seed=abc"], "seed=abc"),
-    (["-m", "env.p_jump=0.1,1.5"], "env.p_jump=1.5"),
     (["algo=soft_q", "scheme=ahead"], "scheme=ahead"),
     (["algo=soft_q", "scheme=pbrs", "algo.gamma=1.0"], "algo.gamma=1.0"),
     (["algo=soft_q", "scheme=pbrs", "algo.q_init=warm"], "algo.q_init=warm"),
@@ -106,15 +123,15 @@ def test_multirun_of_four(tmp_path):
     (["env=mountain_car", "algo=ac_nn", "algo.dtype=float16"], "algo.dtype=float16"),
     (["batch_size=0"], "batch_size=0"),
 ])
-def test_bad_input_is_one_line_before_training(tmp_path, args, key):
-    flags = [a for a in args if a.startswith("-")]
-    proc = cli(tmp_path, *flags, *TINY, *[a for a in args if a not in flags], check=False)
-    assert proc.returncode != 0
-    lines = proc.stderr.strip().splitlines()
-    assert len(lines) == 1 and key in lines[0], proc.stderr
-    assert "Traceback" not in proc.stderr
-    assert not proc.stdout.strip(), proc.stdout  # and no other error line on stdout (e.g. from a logger)
-    assert not list(tmp_path.rglob("curve.csv"))  # nothing trained, not even the valid p_jump=0.1
+def test_bad_values_are_one_line_errors_of_the_checks(args, key):
+    from composing import compose
+
+    from pba_bench import build
+    from pba_bench.errors import PbaBenchError
+
+    with pytest.raises(PbaBenchError) as raised:
+        build.check(compose([*TINY, *args]))
+    assert "\n" not in str(raised.value) and key in str(raised.value), str(raised.value)
 
 
 def test_unknown_choice_lists_valid_ones(tmp_path):

@@ -71,11 +71,11 @@ def test_every_readme_shell_line_runs_or_is_marked_long_running(tmp_path):
     assert (tmp_path / "outputs/sweeps/quick/convergence_table.md").is_file()
 
 
-def test_the_readmes_own_environment_is_the_shipped_example():
+def test_the_docs_own_environment_is_the_shipped_example():
     from pba_bench.examples import corridor
 
-    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "README.md").read_text(), flags=re.S)
-    assert blocks == [Path(corridor.__file__).read_text()]
+    blocks = re.findall(r"```python\n(.*?)```", (ROOT / "docs/potentials.md").read_text(), flags=re.S)
+    assert Path(corridor.__file__).read_text() in blocks
 
 
 def _sections(text: str) -> dict[str, str]:

@@ -94,8 +94,8 @@ def table(runs: pd.DataFrame) -> pd.DataFrame:
     return out
 
 
-def _steps(value: float, budget: float) -> str:
-    return f"> {budget:,.0f} (budget)" if not np.isfinite(value) else f"{value:,.0f}"
+def _steps(value: float) -> str:
+    return "not reached" if not np.isfinite(value) else f"{value:,.0f}"  # most runs never got there
 
 
 def markdown(out: pd.DataFrame) -> str:
@@ -112,7 +112,7 @@ def markdown(out: pd.DataFrame) -> str:
         p = "—" if not np.isfinite(r.p_vs_none) else f"{r.p_vs_none_adjusted:.3f}"
         lines.append("| " + " | ".join([
             r.env, r.algo, r.scheme, str(r.runs), f"{r.episodes} ({r.env_steps_median:,.0f})", conv,
-            _steps(r.env_steps_to_threshold_median, r.env_steps_median),
+            _steps(r.env_steps_to_threshold_median),
             f"{r.first_part_return:.1f} ({r.first_part_ci_low:.1f}, {r.first_part_ci_high:.1f})", final, p]) + " |")
     return "\n".join(lines) + "\n"
 

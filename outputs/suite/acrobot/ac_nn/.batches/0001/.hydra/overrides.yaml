@@ -1,0 +1,10 @@
+- env=acrobot
+- algo=ac_nn
+- scheme=none
+- seed=1
+- eval_every=20
+- eval_episodes=10
+- algo.lr_actor=0.0001
+- algo.lr_critic=0.001
+- batch_size=20
+- batch_spec=/work/wt/outputs/suite/acrobot/ac_nn/.batches/0001.json

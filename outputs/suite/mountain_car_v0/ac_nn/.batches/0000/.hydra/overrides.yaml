@@ -1,0 +1,10 @@
+- env=mountain_car_v0
+- algo=ac_nn
+- scheme=none
+- seed=0
+- eval_every=30
+- eval_episodes=10
+- algo.lr_actor=0.0001
+- algo.lr_critic=0.001
+- batch_size=20
+- batch_spec=/work/wt/outputs/suite/mountain_car_v0/ac_nn/.batches/0000.json
