@@ -3,7 +3,8 @@ and check that the new results match the stored ones bit for bit (on the same pl
 
 A training run compares ``curve.csv`` (or its gzip-packed ``curve.csv.gz``); with ``--episodes K``
 only the first K episodes are retrained and compared with the stored curve's first K rows (a
-run's early episodes never depend on how many follow). An experiment run (``experiment=...``),
+run's early episodes never depend on how many follow). A whole rerun of a run with evaluation
+episodes compares its ``eval.csv`` too. An experiment run (``experiment=...``),
 or a run whose curve was pruned from committed results, compares its ``summary.json`` without
 the timing.
 """
@@ -48,14 +49,20 @@ def rerun(run_dir: Path, episodes: int | None = None) -> tuple[bool, str]:
     if episodes is not None:
         cfg.episodes = min(episodes, int(cfg.episodes))
         expected = _first_rows(expected, int(cfg.episodes))
+    stored_eval = run_dir / files.EVAL
+    compare_eval = episodes is None and stored_eval.is_file()  # evaluation points depend on the budget
     with tempfile.TemporaryDirectory() as tmp:
         runner.run(cfg, Path(tmp))
         got = (Path(tmp) / files.CURVE).read_bytes()
+        eval_matches = not compare_eval or (Path(tmp) / files.EVAL).read_bytes() == stored_eval.read_bytes()
     digest = hashlib.sha256(got).hexdigest()[:16]
     what = "curve.csv" if episodes is None else f"curve.csv (first {cfg.episodes} episodes)"
-    if got == expected:
-        return True, f"{run_dir}: {what} matches bit for bit (sha256 {digest}...)"
-    return False, f"{run_dir}: {what} DIFFERS from the stored one (new sha256 {digest}...)"
+    if compare_eval:
+        what += " and eval.csv"
+    verb = ("match", "DIFFER from the stored ones") if compare_eval else ("matches", "DIFFERS from the stored one")
+    if got == expected and eval_matches:
+        return True, f"{run_dir}: {what} {verb[0]} bit for bit (curve sha256 {digest}...)"
+    return False, f"{run_dir}: {what} {verb[1]} (new curve sha256 {digest}...)"
 
 
 def main(argv: list[str] | None = None) -> None:

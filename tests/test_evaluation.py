@@ -132,3 +132,25 @@ def test_bad_evaluation_keys_are_one_line(override, message):
 
     with pytest.raises(ConfigError, match=message):
         build.check(compose([override]))
+
+
+def test_a_whole_rerun_compares_eval_csv_too(tmp_path):
+    import shutil
+    import subprocess
+    import sys
+    from pathlib import Path
+
+    from composing import compose
+
+    from pba_bench import runner
+
+    run = tmp_path / "run"
+    runner.run(compose(["env=frozen_lake_8x8", "algo=ac_tabular", "episodes=20", "eval_every=10", "eval_episodes=5"]), run)
+    (run / ".hydra").mkdir()
+    rerun = [sys.executable, "-m", "pba_bench.rerun", str(run)]
+    ok = subprocess.run(rerun, capture_output=True, text=True, cwd=Path(__file__).parent)
+    assert ok.returncode == 0 and "curve.csv and eval.csv match bit for bit" in ok.stdout, ok.stdout + ok.stderr
+    shutil.copy(run / files.EVAL, tmp_path / "kept")
+    (run / files.EVAL).write_text((tmp_path / "kept").read_text().replace(",0.0,", ",0.5,", 1) + "\n")
+    bad = subprocess.run(rerun, capture_output=True, text=True)
+    assert bad.returncode == 1 and "DIFFER from the stored ones" in bad.stdout, bad.stdout

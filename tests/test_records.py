@@ -92,6 +92,11 @@ COMMITTED = [
     ("authors_code/ablation/paper_text+learning_rates/ahead_seed3", None),  # curve pruned
     ("authors_code/pjump_authors_code/env.p_jump=0.5,scheme=pbrs,seed=2,setting=authors_code", None),
     ("authors_code/printout/back_seed42", None),
+    # the suite: a whole tabular run (its eval.csv compared too), an ac_nn one's first episodes
+    ("suite/frozen_lake_8x8/ac_tabular/algo.lr_actor=0.5,algo.lr_critic=0.01,algo=ac_tabular,env=frozen_lake_8x8,"
+     "eval_episodes=100,eval_every=300,scheme=back,seed=3", None),
+    ("suite/cartpole/ac_nn/algo.lr_actor=0.0003,algo.lr_critic=0.001,algo=ac_nn,env=cartpole,eval_episodes=10,"
+     "eval_every=40,scheme=back,seed=0", 2),
 ]
 
 
@@ -104,7 +109,7 @@ def test_committed_runs_still_resume_as_complete_and_rerun_bit_for_bit(run, epis
     extra = [] if episodes is None else ["--episodes", str(episodes)]
     proc = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(run_dir), *extra], capture_output=True,
                           text=True, timeout=600)
-    assert proc.returncode == 0 and ("matches bit for bit" in proc.stdout or "summary.json matches" in proc.stdout), \
+    assert proc.returncode == 0 and (" bit for bit" in proc.stdout or "summary.json matches" in proc.stdout), \
         proc.stdout + proc.stderr
 
 

@@ -39,12 +39,15 @@ def curve_bands(runs: pd.DataFrame, curves: dict, keys: list[str]) -> pd.DataFra
     return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
 
 
-def plot_curves(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: Path) -> None:
-    """curves.png: one panel per env, one line per group with its band."""
+def plot_curves(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: Path,
+                colors: dict[str, str] | None = None) -> None:
+    """curves.png: one panel per env, one line per group with its band (``colors``: group -> colour,
+    so a group looks the same in every panel)."""
     fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 4.5), squeeze=False)
     for ax, (env, bands) in zip(axes[0], panels.items()):
         for group, b in bands.groupby("group", sort=False):
-            line, = ax.plot(b.episode, b.mean_env_return, label=f"{group} ({b.seeds.iloc[0]} seeds)", lw=1.2)
+            line, = ax.plot(b.episode, b.mean_env_return, label=f"{group} ({b.seeds.iloc[0]} seeds)", lw=1.2,
+                            color=(colors or {}).get(group))
             ax.fill_between(b.episode, b.ci_low, b.ci_high, color=line.get_color(), alpha=0.2, lw=0)
         ax.set_xlabel("episode")
         ax.set_ylabel("mean env return (95 % bootstrap band)")

@@ -107,13 +107,13 @@ def markdown(out: pd.DataFrame) -> str:
     for _, r in out.iterrows():
         conv = (f"{r.converged_pct:.0f} % ({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f})"
                 if np.isfinite(r.converged_pct) else "n/a")
-        final = (f"{r.final_eval_return:.1f} ({r.final_eval_ci_low:.1f}, {r.final_eval_ci_high:.1f})"
+        final = (f"{r.final_eval_return:.4g} ({r.final_eval_ci_low:.4g}, {r.final_eval_ci_high:.4g})"
                  if np.isfinite(r.final_eval_return) else "—")
         p = "—" if not np.isfinite(r.p_vs_none) else f"{r.p_vs_none_adjusted:.3f}"
         lines.append("| " + " | ".join([
             r.env, r.algo, r.scheme, str(r.runs), f"{r.episodes} ({r.env_steps_median:,.0f})", conv,
             _steps(r.env_steps_to_threshold_median),
-            f"{r.first_part_return:.1f} ({r.first_part_ci_low:.1f}, {r.first_part_ci_high:.1f})", final, p]) + " |")
+            f"{r.first_part_return:.4g} ({r.first_part_ci_low:.4g}, {r.first_part_ci_high:.4g})", final, p]) + " |")
     return "\n".join(lines) + "\n"
 
 
@@ -133,7 +133,7 @@ def write_table(dirs: list[Path], out_dir: Path) -> list[Path]:
             panels[algo] = figures.curve_bands(g, col.curves, ["scheme.name"])
             titles[algo] = f"{env_id}, {algo} ({len(g)} runs)"
         path = out_dir / f"{env_id}.png"
-        figures.plot_curves(panels, titles, path)
+        figures.plot_curves(panels, titles, path, {f"scheme={s}": f"C{i}" for i, s in enumerate(SCHEME_ORDER)})
         written.append(path)
     return written
 

@@ -1,0 +1,40 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 14e92410d88c37ebf969710985be54cb97b77d6eccf81130e8d245af6bfbc609
+env:
+  name: gym
+  id: FrozenLake-v1
+  kwargs:
+    map_name: 8x8
+  max_episode_steps: null
+  reward_threshold: 0.7
+  default_episodes: 3000
+  converge_window: 100
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+scheme:
+  name: none
+  potential: null
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+  lookback_start: zero
+algo:
+  name: ac_tabular
+  lr_actor: 0.5
+  lr_critic: 0.01
+  gamma: 1.0
+  actor_update: softmax
+seed: 3
+episodes: 3000
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: null
+setting: paper_text
+eval_every: 300
+eval_episodes: 100

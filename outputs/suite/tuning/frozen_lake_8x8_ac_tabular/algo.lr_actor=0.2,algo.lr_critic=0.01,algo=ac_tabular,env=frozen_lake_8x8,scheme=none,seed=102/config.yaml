@@ -1,0 +1,40 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: c9bfa31e3467c1c8ee534557e28db3cfcca4092aa79a7c7313da11ca98cfd634
+env:
+  name: gym
+  id: FrozenLake-v1
+  kwargs:
+    map_name: 8x8
+  max_episode_steps: null
+  reward_threshold: 0.7
+  default_episodes: 3000
+  converge_window: 100
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+scheme:
+  name: none
+  potential: null
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+  lookback_start: zero
+algo:
+  name: ac_tabular
+  lr_actor: 0.2
+  lr_critic: 0.01
+  gamma: 1.0
+  actor_update: softmax
+seed: 102
+episodes: 3000
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: null
+setting: paper_text
+eval_every: 0
+eval_episodes: 10

@@ -1,0 +1,6 @@
+- env=frozen_lake_8x8
+- algo=soft_q
+- scheme=none
+- seed=101
+- algo.lr=0.3
+- algo.alpha=0.01

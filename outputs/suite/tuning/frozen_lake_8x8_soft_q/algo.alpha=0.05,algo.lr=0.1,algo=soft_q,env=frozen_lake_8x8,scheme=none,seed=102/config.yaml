@@ -1,0 +1,40 @@
+record:
+  numerics_version: 1
+  package_version: 0.2.0
+  config_sha256: 4439a020443b2453450e89c94aafddcabc3ffe43483ca7ddf13fc62a4a6c0fa5
+env:
+  name: gym
+  id: FrozenLake-v1
+  kwargs:
+    map_name: 8x8
+  max_episode_steps: null
+  reward_threshold: 0.7
+  default_episodes: 3000
+  converge_window: 100
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+scheme:
+  name: none
+  potential: null
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
+  action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+  lookback_start: zero
+algo:
+  name: soft_q
+  alpha: 0.05
+  gamma: 0.99
+  lr: 0.1
+  q_init: zero
+seed: 102
+episodes: 3000
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: null
+setting: paper_text
+eval_every: 0
+eval_episodes: 10
