@@ -47,10 +47,22 @@ def _supported(name: str, overrides: list[str]) -> list[str]:
 
 
 @pytest.mark.parametrize("name, overrides", CASES, ids=[f"{n}:{o[0] if o else ''}" for n, o in CASES])
-def test_every_env_runs_every_algo_it_supports_through_the_cli(tmp_path, name, overrides):
+def test_every_env_runs_every_algo_it_supports(tmp_path, name, overrides):
+    """In-process, as a run would (one run per algo and scheme); the CLI sweep below covers the path
+    from argv, whose code does not depend on the env."""
     assert overrides is not None, f"env={name} has no example in EXAMPLES"
     algos = _supported(name, overrides)
     assert "ac_nn" in algos and "sb3_a2c" in algos  # every env here has Box or Discrete spaces
+    for algo in algos:
+        for scheme in ("none", "pbrs"):
+            summary = runner.run(compose([f"env={name}", *overrides, f"algo={algo}", f"scheme={scheme}", "episodes=2",
+                                          "env.max_episode_steps=12"]), tmp_path / f"{algo}_{scheme}")
+            assert summary["episodes"] == 2 and (tmp_path / f"{algo}_{scheme}" / files.CURVE).is_file()
+
+
+def test_a_cli_sweep_runs_every_algo_an_env_supports(tmp_path):
+    name, overrides = "gym", EXAMPLES["gym"][0]  # CartPole: every algo but the tabular ones
+    algos = _supported(name, overrides)
     proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", "-m", f"env={name}", *overrides,
                            f"algo={','.join(algos)}", "scheme=none,pbrs", "episodes=2", "env.max_episode_steps=12",
                            "name=registry"], cwd=tmp_path, capture_output=True, text=True, timeout=600)

@@ -118,27 +118,32 @@ def run_cli(cwd, pythonpath, *args, check=True):
     return proc
 
 
-def curve(cwd, name):
-    return pd.read_csv(next((cwd / "outputs/runs").glob(f"*{name}*/curve.csv")))
+def train_here(run_dir, pythonpath, monkeypatch, *args):
+    """One run composed from ``args`` as the CLI would, trained in this process (the CLI path itself
+    is the other tests'); returns its curve."""
+    from composing import compose
+
+    from pba_bench import runner
+
+    monkeypatch.syspath_prepend(str(pythonpath))
+    runner.run(compose(["episodes=15", "env.max_episode_steps=80", *args]), run_dir)
+    return pd.read_csv(run_dir / "curve.csv")
 
 
-def test_user_potentials_from_config_drive_the_trainer(tmp_path, my_potentials):
-    for args, tag in [(["scheme=none"], "none"), (["scheme=pbrs", "scheme.potential=my_potentials:zero"], "pbrs"),
-                      (["scheme=back", "scheme.potential=my_potentials:zero_advice"], "back")]:
-        run_cli(tmp_path / tag, my_potentials, *args, f"hydra.run.dir=outputs/runs/{tag}")
-    none, pbrs0, back0 = (curve(tmp_path / t, t) for t in ("none", "pbrs", "back"))
+def test_user_potentials_from_config_drive_the_trainer(tmp_path, my_potentials, monkeypatch):
+    none, pbrs0, back0 = (train_here(tmp_path / tag, my_potentials, monkeypatch, *args) for args, tag in [
+        (["scheme=none"], "none"), (["scheme=pbrs", "scheme.potential=my_potentials:zero"], "pbrs"),
+        (["scheme=back", "scheme.potential=my_potentials:zero_advice"], "back")])
     # F = 0 everywhere: exactly the unshaped run, curve for curve
     assert none.equals(pbrs0) and none.equals(back0)
-    run_cli(tmp_path / "col", my_potentials, "scheme=pbrs", "scheme.potential=my_potentials:column",
-            "hydra.run.dir=outputs/runs/col")
-    shaped = curve(tmp_path / "col", "col")
+    shaped = train_here(tmp_path / "col", my_potentials, monkeypatch, "scheme=pbrs", "scheme.potential=my_potentials:column")
     assert not shaped["shaped_return"].equals(shaped["env_return"])  # info["state"] reached the potential
 
 
-def test_potential_kwargs_reach_the_paper_potential(tmp_path, my_potentials):
-    run_cli(tmp_path / "a", my_potentials, "scheme=pbrs", "hydra.run.dir=outputs/runs/a")
-    run_cli(tmp_path / "b", my_potentials, "scheme=pbrs", "+scheme.potential_kwargs.u1=0.5", "hydra.run.dir=outputs/runs/b")
-    assert not curve(tmp_path / "a", "a")["shaped_return"].equals(curve(tmp_path / "b", "b")["shaped_return"])
+def test_potential_kwargs_reach_the_paper_potential(tmp_path, my_potentials, monkeypatch):
+    a = train_here(tmp_path / "a", my_potentials, monkeypatch, "scheme=pbrs")
+    b = train_here(tmp_path / "b", my_potentials, monkeypatch, "scheme=pbrs", "+scheme.potential_kwargs.u1=0.5")
+    assert not a["shaped_return"].equals(b["shaped_return"])
 
 
 def test_a_non_finite_user_potential_is_one_line_before_training(tmp_path, my_potentials):
