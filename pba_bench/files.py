@@ -50,16 +50,15 @@ def remove_stale_temporaries(run_dir: Path) -> None:
         tmp.unlink(missing_ok=True)
 
 
+def table_csv_text(columns: dict) -> str:
+    """The CSV text of equal-length columns, in order (``eval.csv``; ``curve.csv`` through ``curve_csv_text``)."""
+    return pd.DataFrame(columns).to_csv(index=False, lineterminator="\n")
+
+
 def curve_csv_text(curve: dict) -> str:
     """The CSV text of a curve: an ``episode`` column (1-based) then the curve's columns in order."""
     n = len(next(iter(curve.values())))
-    frame = pd.DataFrame({"episode": range(1, n + 1), **curve})
-    return frame.to_csv(index=False, lineterminator="\n")
-
-
-def table_csv_text(columns: dict) -> str:
-    """The CSV text of equal-length columns, in order (``eval.csv``)."""
-    return pd.DataFrame(columns).to_csv(index=False, lineterminator="\n")
+    return table_csv_text({"episode": range(1, n + 1), **curve})
 
 
 # libyaml's emitter and parser with OmegaConf's rules (its quoting of strings that read as numbers

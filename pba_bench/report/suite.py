@@ -155,7 +155,7 @@ def write_tuned(dirs: list[Path], out: Path) -> str:
     ties: the first in sorted order) and write them as YAML, every candidate's score in comments;
     returns the text."""
     col = collect(dirs)
-    runs = col.runs[col.runs["run"].isin(col.curves)].copy()
+    runs = per_run(col)
     runs["mean_return_all"] = [float(col.curves[r]["env_return"].mean()) for r in runs["run"]]
     keys, scores = tuning_scores(runs)
     best = scores.loc[scores["score"].idxmax()]

@@ -295,8 +295,7 @@ def train_batch(env, members: list[Member], episodes: int, on_progress: Callable
     status = ["ok"] * n
     done_episodes = np.zeros(n, dtype=np.int64)
     curves = [empty_curve(CURVE_COLUMNS + stats.columns) for _ in members]
-    plan = evaluation or evaluation_.Plan()
-    recorders = [evaluation_.Recorder(plan, episodes, m.seed) for m in members]
+    recorders = [evaluation_.Recorder(evaluation, episodes, m.seed) for m in members]
     steps_done = np.zeros(n, dtype=np.int64)
     ep_ret, ep_shaped = np.zeros(n), np.zeros(n)
     envs.reset(everyone)

@@ -132,7 +132,7 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     chunk = max(1, -(-episodes // CHUNKS))
     m = model
     steps = registry.time_limit(env)
-    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    recorder = evaluation_.Recorder(evaluation, episodes, seed)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
@@ -182,7 +182,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
         return pot(o, info, a)
 
     curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    recorder = evaluation_.Recorder(evaluation, episodes, seed)
     o, info = gym_env.reset(seed=seed)
     rng = gym_env.unwrapped.np_random
     tenth = max(1, episodes // 10)

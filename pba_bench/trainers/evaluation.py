@@ -81,8 +81,8 @@ def run_episodes(env_cfg, act: Callable[[np.ndarray], np.ndarray], run_seed: int
 class Recorder:
     """One run's evaluation points, in ``COLUMNS`` order."""
 
-    def __init__(self, plan: Plan, total_episodes: int, run_seed: int):
-        self.plan, self.total, self.run_seed = plan, total_episodes, run_seed
+    def __init__(self, plan: Plan | None, total_episodes: int, run_seed: int):
+        self.plan, self.total, self.run_seed = plan or Plan(), total_episodes, run_seed  # None: no evaluation
         self.rows: list[tuple] = []
 
     def due(self, done: int) -> bool:

@@ -84,7 +84,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     scheme = potentials.as_scheme(scheme, env)
     recorder = make_env(env, scheme, algo.gamma)
     tenth = max(1, episodes // 10)
-    recorder_eval = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    recorder_eval = evaluation_.Recorder(evaluation, episodes, seed)
 
     class StopAfterEpisodes(BaseCallback):
         def __init__(self):

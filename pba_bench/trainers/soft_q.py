@@ -123,7 +123,7 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     chunk = max(1, -(-episodes // CHUNKS))
     k = 0
     m = model
-    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    recorder = evaluation_.Recorder(evaluation, episodes, seed)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
@@ -161,7 +161,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
     boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
     code = shaping.scheme_id(scheme.name)
     curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(evaluation or evaluation_.Plan(), episodes, seed)
+    recorder = evaluation_.Recorder(evaluation, episodes, seed)
     tenth = max(1, episodes // 10)
     for ep in range(episodes):
         if ep:
