@@ -2,9 +2,9 @@
 # puddle-jump gridworld for seed 0. Sweep with -m, e.g. `pba-bench -m scheme=none,pbrs,ahead,back seed=0-9`.
 defaults:
   - pba_config_schema
+  - algo: ac_tabular
   - env: puddle_jump
   - scheme: back
-  - algo: ac_tabular
   - _self_
   - setting: paper_text  # paper_text | authors_code: the authors' notebook's gridworld settings, see conf/setting/
   - experiment: null   # experiment=soft_q_equivalence | exact: a whole experiment, see conf/experiment/

@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import __version__, config, files, potentials
+from pba_bench import __version__, config, files, machine, potentials
 from pba_bench.config import require
 from pba_bench.envs import registry
 from pba_bench.errors import ConfigError, DamagedRunError
@@ -31,6 +31,15 @@ from pba_bench.errors import ConfigError, DamagedRunError
 # treats runs recorded with another version as different runs. Records made before versioning
 # carry no record block and are version 1.
 NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 2, "sb3_a2c": 1, "sb3_ppo": 1}
+# What a rerun of an algo's training run promises (docs/reproducing.md): EVERY_CPU, the same bytes
+# on every x86-64 CPU with AVX2 and FMA (compiled and fused kernels in a fixed order of operations,
+# no BLAS, no fastmath); ITS_CPU, the same bytes on the CPU model that made the run (SB3 trains in
+# torch float32, whose kernels are chosen per CPU). An experiment's summary (exact analyses solve linear
+# systems with the BLAS of the machine) promises its floats within EXACT_RTOL / EXACT_ATOL.
+EVERY_CPU, ITS_CPU = "every x86-64 CPU with AVX2 and FMA", "the CPU that made it"
+REPRODUCIBLE_ON = {"ac_tabular": EVERY_CPU, "soft_q": EVERY_CPU, "ac_nn": EVERY_CPU, "sb3_a2c": ITS_CPU,
+                   "sb3_ppo": ITS_CPU}
+EXACT_RTOL, EXACT_ATOL = 1e-9, 1e-12
 RECORD_KEY = "record"
 RECORD_FIELDS = {"numerics_version", "package_version", "config_sha256"}
 UNVERSIONED = {"numerics_version": 1, "package_version": None}
@@ -49,7 +58,7 @@ def record_text(cfg: DictConfig) -> str:
     """The ``config.yaml`` text of a run: its ``record`` block, then the resolved config."""
     body = files.yaml_text(config.data(cfg))
     record = {"numerics_version": numerics_version(cfg), "package_version": __version__,
-              "config_sha256": _digest(body)}
+              "config_sha256": _digest(body), "cpu": machine.cpu_model()}
     return files.yaml_text({RECORD_KEY: record}) + body
 
 

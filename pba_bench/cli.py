@@ -10,6 +10,7 @@ import json
 import os
 import re
 import sys
+import textwrap
 from collections.abc import Iterator
 from pathlib import Path
 
@@ -23,7 +24,7 @@ from omegaconf.errors import OmegaConfBaseException
 from tqdm import tqdm
 
 from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
-from pba_bench import build, config
+from pba_bench import build, config, files
 from pba_bench import runner
 from pba_bench.errors import ConfigError, PbaBenchError
 from pba_bench.sweeper import SWEEP_SIZE_ENV
@@ -179,9 +180,70 @@ def use_working_folder_modules() -> None:
         os.environ["PYTHONPATH"] = os.pathsep.join([cwd, *[p for p in paths if p]])
 
 
+HELP_EXAMPLES = (
+    ("pba-bench", "look-back PBA on the paper's gridworld, seed 0 (seconds)"),
+    ("pba-bench env=cartpole scheme=pbrs", "PBRS on CartPole-v1 with the env's default learner (ac_nn)"),
+    ("pba-bench -m scheme=none,pbrs,ahead,back seed=0-9 name=quick", "a sweep of 40 runs, then its report"),
+)
+BUILT_IN_CHOICES = {"hydra/launcher": ["basic", "submitit_local"]}  # Hydra's and its plugins', beside conf/
+
+
+def _defaults(path: Path) -> dict[str, str | None]:
+    """The group choices a config file's defaults list makes (``override /algo@_global_.algo: x`` as ``algo``)."""
+    out: dict[str, str | None] = {}
+    for entry in files.yaml_data(path.read_text()).get("defaults", []):
+        if isinstance(entry, dict):
+            for key, value in entry.items():
+                out[key.removeprefix("override ").lstrip("/").split("@")[0]] = value
+    return out
+
+
+def config_groups(conf: Path) -> dict[str, tuple[list[str], str | None]]:
+    """Each config group under ``conf`` -> (its choices, the default ``config.yaml`` picks), from the
+    files alone (the ``*_schema`` entries live in Hydra's ConfigStore, not in files)."""
+    defaults = _defaults(conf / "config.yaml")
+    choices: dict[str, list[str]] = {}
+    for path in sorted(conf.rglob("*.yaml")):
+        group = path.parent.relative_to(conf).as_posix()
+        if group != ".":
+            choices.setdefault(group, []).append(path.stem)
+    for group, extra in BUILT_IN_CHOICES.items():
+        choices[group] = extra + choices.get(group, [])
+    return {g: (c, defaults.get(g)) for g, c in sorted(choices.items())}
+
+
+def help_text() -> str:
+    """``pba-bench --help``: what the tool does, its config groups and choices, three examples."""
+    conf = Path(config_dir())
+    groups = config_groups(conf)
+    width = max(len(g) for g in groups)
+    lines = ["usage: pba-bench [-m] [key=value ...]", "",
+             "Train and compare reward shaping and potential-based advice (Xiao et al., CDC 2019): one run, or",
+             "with -m a sweep over every combination of comma-separated values, validated before any job starts.",
+             "", "config groups (group=choice):"]
+    for group, (choices, default) in groups.items():
+        shown = ", ".join(f"{c} (default)" if c == default else c for c in choices)
+        lines.append(f"  {group:<{width}}  {shown}")
+    own = {p.stem: _defaults(p).get("algo") for p in sorted((conf / "env").glob("*.yaml"))}
+    by_algo: dict[str, list[str]] = {}
+    for env, algo in own.items():
+        if algo:
+            by_algo.setdefault(algo, []).append(env)
+    lines += ["", *textwrap.wrap("Each env picks its default learner (" + "; ".join(
+        f"{', '.join(envs)}: {algo}" for algo, envs in sorted(by_algo.items())) + "); algo= wins.", 100)]
+    lines += ["", "Any key is an override too (env.p_jump=0.5, algo.lr_actor=0.01, episodes=50); seed=0-9 is a",
+              "range. Keys and what each does: docs/configuration.md.", "", "examples:"]
+    lines += [f"  {command:<62}  {what}" for command, what in HELP_EXAMPLES]
+    lines += ["", "pba-bench --cfg job [key=value ...] prints the composed config; --hydra-help shows Hydra's flags."]
+    return "\n".join(lines)
+
+
 def main(argv: list[str] | None = None) -> None:
     """``pba-bench [overrides...]``: the Hydra app, with clean one-line errors for bad input."""
     argv = list(sys.argv[1:] if argv is None else argv)
+    if "--help" in argv or "-h" in argv:
+        print(help_text())
+        return
     use_working_folder_modules()
     build.register_configs()
     # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install

@@ -1,5 +1,11 @@
 """``pba-bench-rerun RUN_DIR... [--episodes K]``: retrain recorded runs from their ``config.yaml``
-and check that the new results match the stored ones bit for bit (on the same platform).
+and check that the new results match the stored ones as far as each kind of result promises.
+
+What a run promises (``build.REPRODUCIBLE_ON``): a tabular, soft-Q or ``ac_nn`` run, the same
+bytes on every x86-64 CPU; an SB3 run, the same bytes on the CPU model that made it (its record's
+``cpu``, or for runs recorded before that, its study's MANIFEST) and on another CPU a retrain with
+the stored columns and number of episodes, the reason printed; an experiment's summary, its
+floats within ``build.EXACT_RTOL`` (exact analyses solve linear systems with the machine's BLAS).
 
 A training run compares ``curve.csv`` (or its gzip-packed ``curve.csv.gz``); with ``--episodes K``
 only the first K episodes are retrained and compared with the stored curve's first K rows (a
@@ -14,11 +20,12 @@ from __future__ import annotations
 import argparse
 import hashlib
 import json
+import math
 import sys
 import tempfile
 from pathlib import Path
 
-from pba_bench import build, files, runner
+from pba_bench import build, files, machine, packed, runner
 from pba_bench.errors import PbaBenchError
 
 
@@ -31,25 +38,57 @@ def _without_timing(summary: dict) -> dict:
     return {k: v for k, v in summary.items() if k != "timing"}
 
 
+def agree(a, b, rtol: float = 0.0, atol: float = 0.0) -> bool:
+    """``a == b`` for JSON data, floats within ``rtol`` (relative) or ``atol`` (absolute)."""
+    if isinstance(a, dict) and isinstance(b, dict):
+        return a.keys() == b.keys() and all(agree(a[k], b[k], rtol, atol) for k in a)
+    if isinstance(a, list) and isinstance(b, list):
+        return len(a) == len(b) and all(agree(x, y, rtol, atol) for x, y in zip(a, b))
+    if isinstance(a, float) and isinstance(b, (int, float)) and not isinstance(b, bool):
+        return a == b or math.isclose(a, b, rel_tol=rtol, abs_tol=atol)
+    return type(a) is type(b) and a == b
+
+
+def made_on(run_dir: Path, record: dict) -> str | None:
+    """The CPU model a run was computed on: its record's ``cpu``, else its study's MANIFEST."""
+    return record.get("cpu") or machine.manifest_cpu(run_dir)
+
+
 def rerun(run_dir: Path, episodes: int | None = None) -> tuple[bool, str]:
-    """Retrain ``run_dir`` from its ``config.yaml`` in a temp folder; (match, one-line message).
+    """Retrain ``run_dir`` (a folder, or a run inside a packed study) from its ``config.yaml`` in a
+    temp folder; (match, one-line message).
 
     ``episodes``: retrain only that many and compare the stored curve's first rows. A damaged
     record raises ``DamagedRunError`` naming the file (before any training).
     """
-    cfg, _ = build.read_recorded(run_dir / files.CONFIG)
-    if cfg.task != "train" or files.curve_pruned(run_dir):  # nothing but the summary to compare
-        stored = files.read_summary(run_dir)
+    with packed.readable(run_dir) as folder:
+        if not folder.is_dir():
+            return False, f"{run_dir}: no such run folder, on disk or in a packed study ({packed.ARCHIVE})"
+        return _rerun(Path(run_dir), folder, episodes)
+
+
+def _rerun(run_dir: Path, folder: Path, episodes: int | None) -> tuple[bool, str]:
+    """``rerun`` of the run stored in ``folder`` (``run_dir`` itself or its unpacked copy)."""
+    cfg, record = build.read_recorded(folder / files.CONFIG)
+    if cfg.task != "train" or files.curve_pruned(folder):  # nothing but the summary to compare
+        stored = files.read_summary(folder)
         with tempfile.TemporaryDirectory() as tmp:
             got = runner.run(cfg, Path(tmp))
-        if _without_timing(json.loads(json.dumps(got))) == _without_timing(stored):
-            return True, f"{run_dir}: summary.json matches (timing aside)"
+        exact = cfg.task != "train"  # an experiment: its floats within the stated tolerance
+        tol = (build.EXACT_RTOL, build.EXACT_ATOL) if exact else (0.0, 0.0)
+        if agree(_without_timing(json.loads(json.dumps(got))), _without_timing(stored), *tol):
+            within = f"floats within {build.EXACT_RTOL:g} relative" if exact else "bit for bit"
+            return True, f"{run_dir}: summary.json matches ({within}, timing aside)"
         return False, f"{run_dir}: summary.json DIFFERS from the stored one"
-    expected = files.curve_bytes(run_dir)
+    if build.REPRODUCIBLE_ON[cfg.algo.name] == build.ITS_CPU:
+        made, here = made_on(run_dir, record), machine.cpu_model()
+        if made != here:
+            return _retrains_like(run_dir, folder, cfg, episodes, made, here)
+    expected = files.curve_bytes(folder)
     if episodes is not None:
         cfg.episodes = min(episodes, int(cfg.episodes))
         expected = _first_rows(expected, int(cfg.episodes))
-    stored_eval = run_dir / files.EVAL
+    stored_eval = folder / files.EVAL
     compare_eval = episodes is None and stored_eval.is_file()  # evaluation points depend on the budget
     with tempfile.TemporaryDirectory() as tmp:
         runner.run(cfg, Path(tmp))
@@ -63,6 +102,22 @@ def rerun(run_dir: Path, episodes: int | None = None) -> tuple[bool, str]:
     if got == expected and eval_matches:
         return True, f"{run_dir}: {what} {verb[0]} bit for bit (curve sha256 {digest}...)"
     return False, f"{run_dir}: {what} {verb[1]} (new curve sha256 {digest}...)"
+
+
+def _retrains_like(run_dir: Path, folder: Path, cfg, episodes: int | None, made: str | None,
+                   here: str) -> tuple[bool, str]:
+    """What can be checked of a run whose bytes are promised on its own CPU only: it retrains,
+    with the stored curve's columns and (first) episodes."""
+    stored = files.read_curve(folder)
+    cfg.episodes = min(episodes or int(cfg.episodes), int(cfg.episodes))
+    with tempfile.TemporaryDirectory() as tmp:
+        runner.run(cfg, Path(tmp))
+        got = files.read_curve(Path(tmp))
+    why = (f"not compared bit for bit: made on {made or 'an unrecorded CPU'}, this is {here}, and algo={cfg.algo.name} "
+           "trains in torch float32, whose kernels differ between CPUs")
+    if list(got.columns) == list(stored.columns) and len(got) == min(len(stored), int(cfg.episodes)):
+        return True, f"{run_dir}: curve.csv {why}; checked instead: it retrains {len(got)} episodes with the stored columns"
+    return False, f"{run_dir}: curve.csv DIFFERS in its columns or episodes ({why})"
 
 
 def main(argv: list[str] | None = None) -> None:

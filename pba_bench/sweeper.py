@@ -27,7 +27,7 @@ from hydra.core.utils import JobStatus
 from hydra.types import HydraContext
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from pba_bench import build, config, files, sweep
+from pba_bench import build, config, files, packed, sweep
 from pba_bench.errors import JobFailedError, PbaBenchError
 
 SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set for the jobs, so that each can print [k/N]
@@ -166,9 +166,16 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
     all_jobs = expand(parser.parse_overrides([f"{k}={v}" for k, v in params.items()] + list(arguments)))
     pending = []  # (overrides, composed task config, run directory)
     composer = Composer(hydra_context, sweep_config)
+    composed = []
     for job in all_jobs:
         cfg, run_dir = composer.compose(job)
         build.check(cfg)
+        composed.append((job, cfg, run_dir))
+    # A committed study kept as one archive (pba_bench.packed) becomes folders again to resume into.
+    unpacked = packed.unpack_around(Path(sweep_config.hydra.sweep.dir))
+    if unpacked is not None:
+        print(f"pba-bench: unpacked {unpacked[1]} files of {unpacked[0] / packed.ARCHIVE} to resume into it", flush=True)
+    for job, cfg, run_dir in composed:
         reason = sweep.incomplete_reason(run_dir, cfg) if cfg.resume else sweep.NOT_STARTED
         if reason is not None:
             if reason != sweep.NOT_STARTED:

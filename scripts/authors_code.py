@@ -13,7 +13,6 @@ MANIFEST (curves kept for the printout runs and the two baseline cells; the othe
 from __future__ import annotations
 
 import argparse
-import shutil
 import subprocess
 import sys
 import tempfile
@@ -27,6 +26,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+from pba_bench import packed  # noqa: E402
 from pba_bench.report import stats, tables  # noqa: E402
 from pba_bench.report.collect import collect  # noqa: E402
 
@@ -68,7 +68,7 @@ def sweep(out: Path, overrides: list[str], subdir: str | None = SUBDIR) -> None:
     if CHECK_RESUME:
         with tempfile.TemporaryDirectory() as tmp:
             copy = Path(tmp) / out.name
-            shutil.copytree(out, copy)
+            packed.copy(out, copy)  # a cell of the packed ablation comes out of its archive
             cmd = ["pba-bench", "-m", *overrides, *([subdir] if subdir else []), f"hydra.sweep.dir={copy}"]
             text = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True).stdout
         line = next((t for t in text.splitlines() if "already complete" in t), "no resume line")
@@ -98,7 +98,8 @@ def run_cell(out: Path, setting: str, switched: list[str], seeds: str) -> None:
 
 def cell_runs(out: Path) -> pd.DataFrame:
     frames = []
-    for d in sorted((out / "ablation").iterdir()):
+    for name in packed.subfolders(out / "ablation"):  # packed (committed) or folders (being run)
+        d = out / "ablation" / name
         runs = collect([d]).runs
         setting = d.name.split("+")[0].split("-")[0]
         switched = d.name[len(setting):].lstrip("+-").replace("+", " & ").replace("-", " & ") or "—"
@@ -253,7 +254,8 @@ def main() -> None:
     if not args.tables_only:
         keep = ["printout", "ablation/paper_text", "ablation/authors_code"]
         subprocess.run([sys.executable, "scripts/write_manifest.py", str(out), "--wall-s", str(int(time.time() - tic)),
-                        "--command", "python scripts/authors_code.py", "--keep-curves", *keep], check=True, cwd=ROOT)
+                        "--command", "python scripts/authors_code.py", "--keep-curves", *keep,
+                        "--pack", "ablation", "pjump_authors_code", "printout"], check=True, cwd=ROOT)
     print(f"done in {time.time() - tic:.0f}s: {out}")
 
 

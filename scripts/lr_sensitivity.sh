@@ -12,5 +12,6 @@ pba-bench -m $PAR $SCHEMES seed=0-19 algo.lr_actor=0.2,0.05,0.01,0.002 env.alias
   hydra.sweep.dir=$OUT/gridworld
 pba-bench -m $PAR env=mountain_car algo=ac_nn $SCHEMES seed=0-19 algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120 \
   hydra.sweep.dir=$OUT/mountain_car
-python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/lr_sensitivity.sh"
+python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/lr_sensitivity.sh" \
+  --pack gridworld mountain_car
 echo "done in $(( $(date +%s) - start ))s"

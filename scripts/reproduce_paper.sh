@@ -36,5 +36,6 @@ pba-bench experiment=exact env.alias=false hydra.run.dir=$OUT/exact_p0.2_noalias
 
 step "MANIFEST"
 python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) \
-  --command "bash scripts/reproduce_paper.sh" --keep-curves mountain_car mountain_car_cost1 gridworld_p0.2
+  --command "bash scripts/reproduce_paper.sh" --keep-curves mountain_car mountain_car_cost1 gridworld_p0.2 \
+  --pack gridworld_p0.2 gridworld_pjump
 echo "done in $(( $(date +%s) - start ))s: $OUT/MANIFEST"

@@ -6,7 +6,9 @@ already packed are listed again). Kept curves are gzipped (fixed mtime, so the
 bytes are reproducible: ``pba-bench-report`` and ``pba-bench-rerun`` read either form); curves of
 the other sweeps are removed, each leaving a ``curve.pruned`` marker (the run stays complete for a
 resumed sweep, and ``pba-bench-rerun`` compares its summary), and so are the sweeps' packing specs
-in ``.batches/*.yaml``: the summaries, configs and ``.hydra/`` records stay.
+in ``.batches/*.yaml``: the summaries, configs and ``.hydra/`` records stay. ``--pack`` then stores
+each named sweep's run folders as one archive (``pba_bench.packed``: ``runs.zip`` beside its report,
+the same bytes for the same runs), which the report, ``pba-bench-rerun`` and a resumed sweep read.
 """
 
 from __future__ import annotations
@@ -20,20 +22,11 @@ import platform
 import subprocess
 from pathlib import Path
 
-from pba_bench import files
+from pba_bench import files, packed
+from pba_bench.machine import cpu_model
 
 PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf", "numba", "scipy",
             "pandas", "matplotlib", "stable-baselines3")
-
-
-def cpu_model() -> str:
-    try:
-        for line in Path("/proc/cpuinfo").read_text().splitlines():
-            if line.startswith("model name"):
-                return line.split(":", 1)[1].strip()
-    except OSError:
-        pass
-    return platform.processor() or "unknown"
 
 
 def main() -> None:
@@ -43,8 +36,12 @@ def main() -> None:
     parser.add_argument("--command", required=True)
     parser.add_argument("--keep-curves", nargs="*", default=None,
                         help="sweep folders (relative to OUT) whose curve.csv are kept (default: all)")
+    parser.add_argument("--pack", nargs="*", default=[],
+                        help="sweep folders (relative to OUT) stored as one archive of their runs (runs.zip)")
     args = parser.parse_args()
     out = args.out
+    for archive in sorted(out.rglob(packed.ARCHIVE)):  # every run on disk as a folder, to list and prune
+        packed.unpack(archive.parent)
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
     # Changes to the code, not to the results folder this script is writing (its reports are new).
     dirty = subprocess.run(["git", "status", "--porcelain", "--untracked-files=no", "--", ".",
@@ -83,10 +80,13 @@ def main() -> None:
         f"{os.sysconf('SC_PAGE_SIZE') * os.sysconf('SC_PHYS_PAGES') / 2**30:.0f} GiB, {platform.platform()}",
         f"python: {platform.python_version()}",
         "packages:", *versions,
+        *([f"packed (run folders stored as {packed.ARCHIVE}): {', '.join(args.pack)}"] if args.pack else []),
         "curves (sha256 of each uncompressed curve.csv, stored as curve.csv.gz):", *(line for _, line in sorted(curves)),
     ]
     (out / "MANIFEST").write_text("\n".join(lines) + "\n")
     print(f"{out / 'MANIFEST'}: {len(curves)} curves recorded")
+    for study in args.pack:
+        print(f"{out / study / packed.ARCHIVE}: {packed.pack(out / study)} files packed")
 
 
 if __name__ == "__main__":

@@ -10,31 +10,38 @@ from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.trainers import ac_nn, ac_nn_torch
 
 ENV = MountainCarConfig()
+SHORT = MountainCarConfig(max_episode_steps=150)  # the same checks in seconds (the default run)
 F64 = AcNNConfig(dtype="float64", hidden=(64, 64))
 
 
-@pytest.mark.parametrize("scheme, seed, episodes", [("back", 3, 4), ("ahead", 3, 3), ("pbrs", 1, 2), ("none", 2, 2)])
-def test_batched_trainer_equals_plain_gymnasium_loop(scheme, seed, episodes):
-    batched = ac_nn.train(ENV, scheme, F64, seed, episodes)
-    plain = ac_nn.train_reference(ENV, scheme, F64, seed, episodes)
+@pytest.mark.parametrize("env, scheme, seed, episodes", [
+    pytest.param(ENV, "back", 3, 4, marks=pytest.mark.slow), pytest.param(ENV, "ahead", 3, 3, marks=pytest.mark.slow),
+    pytest.param(ENV, "pbrs", 1, 2, marks=pytest.mark.slow), pytest.param(ENV, "none", 2, 2, marks=pytest.mark.slow),
+    (SHORT, "back", 3, 3), (SHORT, "ahead", 3, 2), (SHORT, "pbrs", 1, 2), (SHORT, "none", 2, 2)],
+    ids=lambda v: f"{v.max_episode_steps}steps" if isinstance(v, MountainCarConfig) else None)
+def test_batched_trainer_equals_plain_gymnasium_loop(env, scheme, seed, episodes):
+    batched = ac_nn.train(env, scheme, F64, seed, episodes)
+    plain = ac_nn.train_reference(env, scheme, F64, seed, episodes)
     assert np.array_equal(batched.curve["length"], plain.curve["length"])  # identical episode boundaries
     assert np.array_equal(batched.curve["reached_goal"], plain.curve["reached_goal"])
-    assert batched.env_steps >= 1998
+    assert batched.env_steps >= 2 * env.max_episode_steps - 2
     for key in ("env_return", "shaped_return", "max_position", "mean_abs_action"):
         assert np.allclose(batched.curve[key], plain.curve[key], rtol=0, atol=1e-12), key
-    if scheme == "back":  # seed 3 ends episodes both ways: at the goal and at the time limit
+    if scheme == "back" and env is ENV:  # seed 3 ends episodes both ways: at the goal and at the time limit
         assert batched.curve["reached_goal"].any() and 999 in batched.curve["length"]
 
 
-def test_a_run_does_not_depend_on_its_batch():
+@pytest.mark.parametrize("env, copies", [pytest.param(ENV, 10, marks=pytest.mark.slow), (SHORT, 2)],
+                         ids=["40_agents_999steps", "8_agents_150steps"])
+def test_a_run_does_not_depend_on_its_batch(env, copies):
     algo = AcNNConfig()
-    alone = ac_nn.train(ENV, "back", algo, 3, 2)
+    alone = ac_nn.train(env, "back", algo, 3, 2)
     others = [ac_nn.Member(s, AcNNConfig(lr_actor=1e-4) if i % 3 == 0 else algo, i)
-              for i, s in enumerate(["none", "pbrs", "ahead", "back"] * 10)]
-    others[13] = ac_nn.Member("back", algo, 3)
-    batch = ac_nn.train_batch(ENV, others, 2)
-    assert len(batch) == 40
-    assert files.curve_csv_text(alone.curve) == files.curve_csv_text(batch[13].curve)
+              for i, s in enumerate(["none", "pbrs", "ahead", "back"] * copies)]
+    others[5] = ac_nn.Member("back", algo, 3)
+    batch = ac_nn.train_batch(env, others, 2)
+    assert len(batch) == 4 * copies
+    assert files.curve_csv_text(alone.curve) == files.curve_csv_text(batch[5].curve)
 
 
 def test_torch_baselines_masked_adam_matches_torch_adam_and_freezes_inactive_agents():

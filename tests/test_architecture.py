@@ -23,7 +23,8 @@ LAYERS = [
     ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples",
               "pba_bench.suite")),
     ("core", ("pba_bench.config", "pba_bench.potentials", "pba_bench.shaping", "pba_bench.exact",
-              "pba_bench.metrics", "pba_bench.files", "pba_bench.errors", "pba_bench")),
+              "pba_bench.metrics", "pba_bench.files", "pba_bench.packed", "pba_bench.machine", "pba_bench.errors",
+              "pba_bench")),
 ]
 
 
@@ -108,6 +109,7 @@ def test_imports_point_down_the_layers():
     assert not upward, upward
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_each_module_imports_on_its_own():
     procs = {m: subprocess.Popen([sys.executable, "-c", f"import {m}"], cwd=ROOT, stdout=subprocess.PIPE,
                                  stderr=subprocess.PIPE, text=True) for m in MODULES}
@@ -151,32 +153,20 @@ if __name__ == "__main__":
 '''
 
 
-@pytest.fixture(scope="module")
-def wheel_site(tmp_path_factory):
-    """pba-bench built as a wheel and unpacked into a folder that goes first on PYTHONPATH."""
-    import zipfile
-
-    tmp = tmp_path_factory.mktemp("wheel")
-    subprocess.run([sys.executable, "-m", "build", "--wheel", "--no-isolation", "-o", str(tmp / "dist"), str(ROOT)],
-                   check=True, capture_output=True, timeout=300)
-    site = tmp / "site"
-    zipfile.ZipFile(next((tmp / "dist").glob("*.whl"))).extractall(site)
-    return site
-
-
-@pytest.mark.parametrize("install", ["wheel", "editable"])
+@pytest.mark.parametrize("install", [pytest.param("wheel", marks=pytest.mark.slow), "editable"])
 @pytest.mark.parametrize("mode", [[], ["-m"]])
 def test_an_unrelated_hydra_app_runs_beside_pba_bench(tmp_path, request, install, mode):
-    env = dict(os.environ)
+    env = {k: v for k, v in os.environ.items() if k != "PYTHONPATH"}
+    python = sys.executable
     if install == "wheel":
-        site = request.getfixturevalue("wheel_site")
-        env["PYTHONPATH"] = str(site)
+        venv = request.getfixturevalue("wheel_venv")
+        python = str(venv / "bin/python")
         probe = "import hydra_plugins.pba_bench_sweeper.pba_sweeper as m; print(m.__file__)"
-        where = subprocess.run([sys.executable, "-c", probe], cwd=tmp_path, env=env, capture_output=True, text=True,
+        where = subprocess.run([python, "-c", probe], cwd=tmp_path, env=env, capture_output=True, text=True,
                                check=True)
-        assert where.stdout.startswith(str(site))  # Hydra's scan finds the wheel's plugin
+        assert where.stdout.startswith(str(venv))  # Hydra's scan finds the wheel's plugin
     (tmp_path / "app.py").write_text(MINIMAL_APP)
-    proc = subprocess.run([sys.executable, "app.py", *mode, "+x=1"], cwd=tmp_path, env=env, capture_output=True,
+    proc = subprocess.run([python, "app.py", *mode, "+x=1"], cwd=tmp_path, env=env, capture_output=True,
                           text=True, timeout=120)
     assert proc.returncode == 0, proc.stderr
     assert "unrelated app ran with {'x': 1}" in proc.stdout

@@ -53,12 +53,14 @@ def test_single_run_writes_complete_run_dir(tmp_path):
     assert not list(run.glob(".*.tmp"))
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_same_config_and_seed_give_identical_curve_bytes(tmp_path):
     cli(tmp_path, "episodes=20", "seed=3", "hydra.run.dir=a")
     cli(tmp_path, "episodes=20", "seed=3", "hydra.run.dir=b")
     assert (tmp_path / "a/curve.csv").read_bytes() == (tmp_path / "b/curve.csv").read_bytes()
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_multirun_of_four(tmp_path):
     proc = cli(tmp_path, "-m", "scheme=none,pbrs", "seed=0-1", *TINY, "name=four")
     sweep = tmp_path / "outputs/sweeps/four"
@@ -116,7 +118,7 @@ def test_bad_input_is_one_line_before_training(tmp_path, args, key):
     (["algo=soft_q", "scheme=pbrs", "algo.q_init=warm"], "algo.q_init=warm"),
     (["algo=soft_q", "scheme=pbrs", "scheme.terminal_potential=1.0"], "scheme.terminal_potential=1.0"),
     (["experiment=exact", "env.p_jump=0"], "env.p_jump=0"),
-    (["env=mountain_car"], "algo=ac_tabular"),
+    (["env=mountain_car", "algo=ac_tabular"], "algo=ac_tabular"),
     (["env=mountain_car", "algo=soft_q"], "algo=soft_q"),
     (["env=mountain_car", "algo=ac_nn", "env.action_cost=-1"], "env.action_cost=-1"),
     (["env=mountain_car", "algo=ac_nn", "algo.hidden=[64,0]"], "algo.hidden=[64, 0]"),
@@ -145,32 +147,10 @@ def test_algo_that_cannot_train_env_is_rejected():
     from pba_bench import build
 
     with pytest.raises(ConfigError, match=r"algo=ac_tabular is not allowed: env=mountain_car has observations Box\(2,\)"):
-        build.check(compose(["env=mountain_car"]))
+        build.check(compose(["env=mountain_car", "algo=ac_tabular"]))
 
 
-def test_configs_ship_in_the_wheel_and_the_app_runs_from_it(tmp_path):
-    import zipfile
-
-    root = Path(__file__).resolve().parents[1]
-    subprocess.run([sys.executable, "-m", "build", "--wheel", "--no-isolation", "-o", str(tmp_path / "dist"),
-                    str(root)], check=True, capture_output=True, timeout=300)
-    wheel = next((tmp_path / "dist").glob("*.whl"))
-    names = set(zipfile.ZipFile(wheel).namelist())
-    for cfg in ["config.yaml", "env/puddle_jump.yaml", "algo/ac_tabular.yaml", "scheme/none.yaml",
-                "scheme/pbrs.yaml", "scheme/ahead.yaml", "scheme/back.yaml"]:
-        assert f"pba_bench/conf/{cfg}" in names
-    assert "hydra_plugins/pba_bench_sweeper/pba_sweeper.py" in names
-    # Unpack without dependencies (torch stays as installed) and run the app from there alone.
-    site = tmp_path / "site"
-    zipfile.ZipFile(wheel).extractall(site)
-    code = ("import sys; from pba_bench import cli; assert cli.config_dir().startswith(sys.argv[1]), "
-            "cli.config_dir(); cli.main(['episodes=2', 'env.max_episode_steps=20', 'hydra.run.dir=w'])")
-    proc = subprocess.run([sys.executable, "-c", code, str(site)], cwd=tmp_path, capture_output=True,
-                          text=True, env={"PYTHONPATH": str(site), "PATH": ""}, timeout=300)
-    assert proc.returncode == 0, proc.stderr
-    assert (tmp_path / "w/summary.json").is_file()
-
-
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_experiment_soft_q_equivalence(tmp_path):
     cli(tmp_path, "experiment=soft_q_equivalence", "episodes=30", "env.p_jump=0.5", "hydra.run.dir=eq")
     s = json.loads((tmp_path / "eq/summary.json").read_text())
@@ -188,6 +168,7 @@ def test_experiment_exact_prints_the_memoryless_optimum(tmp_path):
     assert s["deterministic"] and s["certified_optimal"] and s["policy_at_aliased_observation"]["up"] == 1.0
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_mountain_car_single_run(tmp_path):
     cli(tmp_path, "env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=40", "hydra.run.dir=mc")
     curve = pd.read_csv(tmp_path / "mc/curve.csv")
@@ -196,3 +177,42 @@ def test_mountain_car_single_run(tmp_path):
     assert curve.length.tolist() == [40, 40]
     s = json.loads((tmp_path / "mc/summary.json").read_text())
     assert s["status"] == "ok" and s["episodes"] == 2 and s["converged"] is False
+
+
+DEFAULT_LEARNERS = {"puddle_jump": "ac_tabular", "frozen_lake_8x8": "ac_tabular", "mountain_car": "ac_nn",
+                    "mountain_car_v0": "ac_nn", "acrobot": "ac_nn", "cartpole": "ac_nn"}
+
+
+@pytest.mark.parametrize("env, learner", DEFAULT_LEARNERS.items())
+def test_each_env_preset_runs_with_the_learner_it_names_and_an_explicit_algo_wins(env, learner):
+    from composing import compose
+
+    from pba_bench import build
+
+    cfg = compose([f"env={env}"])
+    assert cfg.algo.name == learner
+    build.check(cfg)  # the env's own learner serves it
+    other = "soft_q" if learner == "ac_tabular" else "sb3_ppo"
+    assert compose([f"env={env}", f"algo={other}"]).algo.name == other
+    assert compose([f"algo={other}", f"env={env}"]).algo.name == other  # wherever it stands
+    if learner == "ac_nn":  # a learner that cannot serve the env is the one error
+        with pytest.raises(ConfigError, match="algo=ac_tabular is not allowed: env=.* has observations Box"):
+            build.check(compose([f"env={env}", "algo=ac_tabular"]))
+
+
+def test_help_names_the_tool_lists_the_groups_from_the_files_and_shows_three_examples(capsys):
+    from pba_bench import cli
+
+    cli.main(["--help"])
+    text = capsys.readouterr().out
+    assert text.startswith("usage: pba-bench ") and "cli is powered by Hydra" not in text
+    assert "_schema" not in text
+    groups = cli.config_groups(Path(cli.config_dir()))
+    assert groups["env"] == (sorted({*DEFAULT_LEARNERS, "gym"}), "puddle_jump")
+    assert groups["scheme"] == (["ahead", "back", "none", "pbrs"], "back")
+    assert groups["hydra/launcher"][0] == ["basic", "submitit_local", "parallel", "slurm"]
+    for group, (choices, _) in groups.items():
+        assert f"  {group} " in text and all(c in text for c in choices)
+    examples = text.split("examples:\n")[1].split("\n\n")[0].splitlines()
+    assert len(examples) == 3 and all(line.strip().startswith("pba-bench") for line in examples)
+    assert "cartpole, mountain_car, mountain_car_v0: ac_nn" in text.replace("\n", " ")

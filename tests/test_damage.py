@@ -67,6 +67,7 @@ def damaged_copy(reference, tmp_path, name: str) -> tuple[Path, list[Path]]:
     return copy, runs
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 @pytest.mark.parametrize("name", FILES)
 def test_a_resumed_sweep_repairs_each_damaged_run_in_place(reference, tmp_path, name):
     copy, runs = damaged_copy(reference, tmp_path, name)
@@ -82,6 +83,7 @@ def test_a_resumed_sweep_repairs_each_damaged_run_in_place(reference, tmp_path, 
         assert run_files(run_dir) == run_files(ref_run), run_dir.name
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_a_complete_run_made_with_another_config_still_stops_the_sweep(tmp_path):
     same_folders = ["-m", "seed=0-1", "episodes=5", "hydra.sweep.dir=s", "hydra.sweep.subdir=s${seed}"]
     assert run(tmp_path, *same_folders, "algo.lr_actor=0.3").returncode == 0

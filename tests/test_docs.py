@@ -51,6 +51,7 @@ def test_the_readme_is_short_and_its_set_up_is_what_ci_runs():
     assert all(line in ci for line in setup)
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_every_readme_shell_line_runs_or_is_marked_long_running(tmp_path):
     env = {**os.environ, "PATH": f"{Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}"}
     ran = 0
@@ -60,7 +61,7 @@ def test_every_readme_shell_line_runs_or_is_marked_long_running(tmp_path):
             command = command.strip()
             if not command or LONG in comment:
                 continue
-            if "mountain_car" in command or "algo=sb3" in command or "env=gym" in command:
+            if re.search(r"\benv=(?!puddle_jump\b)", command) or "algo=sb3" in command:
                 command += " " + " ".join(TINY)
             proc = subprocess.run(command, shell=True, cwd=tmp_path, env=env, capture_output=True, text=True,
                                   timeout=600)

@@ -60,6 +60,7 @@ def test_every_env_runs_every_algo_it_supports(tmp_path, name, overrides):
             assert summary["episodes"] == 2 and (tmp_path / f"{algo}_{scheme}" / files.CURVE).is_file()
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_a_cli_sweep_runs_every_algo_an_env_supports(tmp_path):
     name, overrides = "gym", EXAMPLES["gym"][0]  # CartPole: every algo but the tabular ones
     algos = _supported(name, overrides)

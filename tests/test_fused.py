@@ -105,6 +105,7 @@ print(json.dumps([[files.curve_csv_text(r.curve), r.params["flat"].tobytes().hex
 """
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_bytes_do_not_depend_on_the_cpu_numba_compiles_for(tmp_path):
     printed = io.StringIO()
     with contextlib.redirect_stdout(printed):  # this process: compiled for the host CPU

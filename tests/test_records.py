@@ -11,7 +11,7 @@ import pytest
 from omegaconf import OmegaConf
 
 from composing import compose
-from pba_bench import __version__, build, runner, sweep
+from pba_bench import __version__, build, packed, runner, sweep
 from pba_bench.errors import BatchMismatchError, SweepMismatchError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -35,6 +35,7 @@ def test_config_yaml_records_the_numerics_and_package_versions(tmp_path):
     assert "record" not in cfg and record["numerics_version"] == build.NUMERICS_VERSIONS["ac_tabular"]
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_a_run_of_another_numerics_version_is_not_the_same_run(tmp_path, monkeypatch):
     args = ["-m", "scheme=none,back", "episodes=3", "name=v"]
     run_cli(tmp_path, *args)
@@ -53,6 +54,7 @@ def test_a_run_of_another_numerics_version_is_not_the_same_run(tmp_path, monkeyp
     assert "numerics version 0" in proc.stderr and "resume=false" in proc.stderr
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_a_key_added_later_with_a_default_keeps_old_sweeps_complete(tmp_path):
     """A record written before a key existed lacks it: it reads at its schema default, the sweep
     resumes as complete and the run reruns bit for bit."""
@@ -100,12 +102,14 @@ COMMITTED = [
 ]
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 @pytest.mark.parametrize("run, episodes", COMMITTED, ids=[r for r, _ in COMMITTED])
 def test_committed_runs_still_resume_as_complete_and_rerun_bit_for_bit(run, episodes):
     run_dir = OUTPUTS / run
-    assert (run_dir / "summary.json").is_file(), f"{run} is not committed any more: update the sample"
-    overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
-    assert sweep.is_complete(run_dir, compose(overrides))
+    with packed.readable(run_dir) as folder:  # big studies are committed packed (runs.zip)
+        assert (folder / "summary.json").is_file(), f"{run} is not committed any more: update the sample"
+        overrides = OmegaConf.to_container(OmegaConf.load(folder / ".hydra/overrides.yaml"))
+        assert sweep.is_complete(folder, compose(overrides))
     extra = [] if episodes is None else ["--episodes", str(episodes)]
     proc = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(run_dir), *extra], capture_output=True,
                           text=True, timeout=600)
@@ -117,10 +121,10 @@ def test_runs_whose_curves_were_pruned_are_complete_and_reported_without_a_note(
     sweep_dir = OUTPUTS / "paper/gridworld_pjump"  # the p_j sweep keeps summaries only
     runs = ["env.p_jump=0.1,scheme=pbrs,seed=3", "env.p_jump=1.0,scheme=back,seed=49"]
     for run in runs:
-        overrides = OmegaConf.to_container(OmegaConf.load(sweep_dir / run / ".hydra/overrides.yaml"))
-        assert (sweep_dir / run / "curve.pruned").is_file()
-        assert sweep.is_complete(sweep_dir / run, compose(overrides))
-        shutil.copytree(sweep_dir / run, tmp_path / "runs" / run)
+        packed.copy(sweep_dir / run, tmp_path / "runs" / run)
+        overrides = OmegaConf.to_container(OmegaConf.load(tmp_path / "runs" / run / ".hydra/overrides.yaml"))
+        assert (tmp_path / "runs" / run / "curve.pruned").is_file()
+        assert sweep.is_complete(tmp_path / "runs" / run, compose(overrides))
     proc = subprocess.run([sys.executable, "-m", "pba_bench.report.cli", str(tmp_path / "runs")], capture_output=True,
                           text=True, timeout=300)
     assert proc.returncode == 0 and "note" not in proc.stderr, proc.stderr
@@ -131,7 +135,7 @@ def test_runs_whose_curves_were_pruned_are_complete_and_reported_without_a_note(
 def test_rerun_of_an_experiment_detects_a_changed_summary(tmp_path):
     shutil.copytree(OUTPUTS / "paper/exact_p0.2", tmp_path / "exact")
     summary = json.loads((tmp_path / "exact/summary.json").read_text())
-    summary["j_star_mdp"] += 1e-9
+    summary["j_star_mdp"] += 1e-5  # beyond the stated tolerance (1e-9 relative)
     (tmp_path / "exact/summary.json").write_text(json.dumps(summary))
     proc = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(tmp_path / "exact")], capture_output=True,
                           text=True)

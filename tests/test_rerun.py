@@ -44,3 +44,56 @@ def test_configs_recorded_before_configurable_potentials_still_rerun_and_resume(
     assert sweep.is_complete(legacy, cfg)  # a resumed sweep skips it rather than calling it a mismatch
     ok = subprocess.run([sys.executable, "-m", "pba_bench.rerun", str(legacy)], capture_output=True, text=True)
     assert ok.returncode == 0 and "matches bit for bit" in ok.stdout, ok.stdout
+
+
+def _with_recorded_cpu(config_yaml, cpu):
+    """Rewrite a run record's ``cpu`` (outside the checksummed body, as a run made elsewhere has it)."""
+    text = config_yaml.read_text()
+    line = next(ln for ln in text.splitlines() if ln.startswith("  cpu: "))
+    config_yaml.write_text(text.replace(line, f"  cpu: {cpu}", 1))
+
+
+def test_an_sb3_run_is_compared_bit_for_bit_on_its_own_cpu_and_checked_for_its_shape_elsewhere(tmp_path):
+    import pytest
+
+    pytest.importorskip("stable_baselines3")
+    from composing import compose
+
+    from pba_bench import machine, rerun, runner
+
+    run = tmp_path / "run"
+    runner.run(compose(["algo=sb3_a2c", "episodes=3", "env.max_episode_steps=40"]), run)
+    assert f"  cpu: {machine.cpu_model()}\n" in (run / "config.yaml").read_text()
+    match, message = rerun.rerun(run)
+    assert match and "matches bit for bit" in message, message
+    _with_recorded_cpu(run / "config.yaml", "Another CPU 9000")
+    match, message = rerun.rerun(run, episodes=2)
+    assert match and "not compared bit for bit: made on Another CPU 9000" in message, message
+    assert "retrains 2 episodes with the stored columns" in message
+    curve = (run / "curve.csv").read_text().splitlines()
+    (run / "curve.csv").write_text("\n".join([curve[0].replace(",length", ",steps"), *curve[1:]]) + "\n")
+    match, message = rerun.rerun(run)
+    assert not match and "DIFFERS in its columns or episodes" in message
+
+
+def test_a_run_recorded_without_its_cpu_takes_it_from_its_studys_manifest(tmp_path):
+    from pba_bench import machine, rerun
+
+    study = tmp_path / "study"
+    (study / "run").mkdir(parents=True)
+    (study / "MANIFEST").write_text("command: x\nmachine: x86_64, Intel(R) Xeon(R) Processor, 2 cores, 24 GiB\n")
+    assert rerun.made_on(study / "run", {}) == "Intel(R) Xeon(R) Processor"
+    assert rerun.made_on(study / "run", {"cpu": "AMD EPYC"}) == "AMD EPYC"
+    assert machine.manifest_cpu(tmp_path) is None
+
+
+def test_summaries_of_exact_analyses_agree_within_the_stated_tolerance():
+    from pba_bench import build, rerun
+
+    stored = {"j": 998.9500000000011, "deterministic": True, "policy": [0.5, 1.0], "n": 3}
+    assert rerun.agree({**stored, "j": 998.9500000000008}, stored, build.EXACT_RTOL, build.EXACT_ATOL)
+    assert not rerun.agree({**stored, "j": 998.9500000000008}, stored)  # bytes: no tolerance
+    assert not rerun.agree({**stored, "j": 998.951}, stored, build.EXACT_RTOL, build.EXACT_ATOL)
+    assert not rerun.agree({**stored, "policy": [0.5, 1.0, 0.0]}, stored, build.EXACT_RTOL)
+    assert not rerun.agree({**stored, "deterministic": 1}, stored, build.EXACT_RTOL)
+    assert not rerun.agree({**stored, "n": 3.0000001}, stored, build.EXACT_RTOL)

@@ -45,6 +45,7 @@ def test_mountain_car_curve_has_the_trainers_columns(name):
     assert len(result.curve["length"]) == 3 and (result.curve["mean_abs_action"] <= 1).all()
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_cli_sweep_of_sb3_runs_reaches_the_report(tmp_path):
     cmd = [sys.executable, "-m", "pba_bench.cli", "-m", "algo=sb3_a2c", "scheme=none,back", "seed=0",
            "episodes=3", "env.max_episode_steps=50", "name=sb3"]

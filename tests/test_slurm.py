@@ -23,7 +23,7 @@ def _cluster_up() -> str | None:
 
 
 REASON = _cluster_up()
-pytestmark = [pytest.mark.slurm, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
+pytestmark = [pytest.mark.slurm, pytest.mark.slow, pytest.mark.skipif(REASON is not None, reason=REASON or "")]
 CLI = [sys.executable, "-m", "pba_bench.cli", "-m"]
 SLURM = ["hydra/launcher=slurm", "hydra.launcher.timeout_min=10"]
 

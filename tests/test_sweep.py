@@ -8,6 +8,7 @@ import subprocess
 import sys
 import time
 
+import pytest
 from omegaconf import OmegaConf
 
 CLI = [sys.executable, "-m", "pba_bench.cli"]
@@ -42,6 +43,7 @@ def test_tiny_sweep_writes_every_report_file(tmp_path):
     assert last.startswith("pba-bench: report of 8 runs:") and "convergence_table.md" in last and "curves.png" in last
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_resume_after_sigkill_trains_exactly_the_missing_runs(tmp_path):
     args = ["scheme=none,back", "seed=0-5", "episodes=3000"]
     victim = subprocess.Popen([*CLI, "-m", *args, "name=r"], cwd=tmp_path, stdout=subprocess.DEVNULL,
@@ -68,6 +70,7 @@ def test_resume_after_sigkill_trains_exactly_the_missing_runs(tmp_path):
     assert len((tmp_path / "outputs/sweeps/r/runs.csv").read_text().splitlines()) == 13
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_mismatched_stored_run_stops_the_sweep_and_resume_false_retrains(tmp_path):
     base = ["seed=0-1", "env.max_episode_steps=50", "hydra.sweep.subdir=s${seed}", "name=m"]
     sweep(tmp_path, *base, "episodes=5")
@@ -80,6 +83,7 @@ def test_mismatched_stored_run_stops_the_sweep_and_resume_false_retrains(tmp_pat
     assert json.loads((tmp_path / "outputs/sweeps/m/s0/summary.json").read_text())["episodes"] == 6
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_joblib_launcher_gives_the_same_runs_as_the_basic_one(tmp_path):
     args = ["scheme=none,back", "seed=0-1", "episodes=40"]
     sweep(tmp_path, *args, "hydra/launcher=parallel", "name=par")
@@ -91,6 +95,7 @@ def test_joblib_launcher_gives_the_same_runs_as_the_basic_one(tmp_path):
     assert (tmp_path / "outputs/sweeps/par/convergence_table.md").is_file()
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_submitit_local_launcher(tmp_path):
     sweep(tmp_path, "hydra/launcher=submitit_local", "scheme=none,back", "seed=0", "episodes=5", "name=sub")
     assert len(runs_of(tmp_path, "sub")) == 2
@@ -104,6 +109,7 @@ def test_slurm_launcher_config_composes(tmp_path):
     assert "SlurmLauncher" in proc.stdout and "cpus_per_task: 1" in proc.stdout
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_path):
     tiny = ["env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=30"]
     proc = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "name=mc")
@@ -119,6 +125,7 @@ def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_pat
     assert "Launching 4 jobs" in unpacked.stdout + unpacked.stderr
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_every_stored_run_has_the_config_a_solo_run_composes(tmp_path):
     # The sweeper composes one job per choice of config groups with Hydra and derives the others;
     # each stored config.yaml must be exactly what `pba-bench <that run's overrides>` composes.

@@ -2,6 +2,7 @@
 # Threshold -100 (registered): -1 per step, 500-step limit; 150 episodes is <= 75,000 env steps.
 defaults:
   - gym
+  - override /algo@_global_.algo: ac_nn  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 id: Acrobot-v1

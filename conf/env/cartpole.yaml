@@ -2,6 +2,7 @@
 # Threshold 475 (registered): +1 per step, 500-step limit; 400 episodes is <= 200,000 env steps.
 defaults:
   - gym
+  - override /algo@_global_.algo: ac_nn  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 id: CartPole-v1

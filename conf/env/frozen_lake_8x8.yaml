@@ -2,6 +2,7 @@
 # Threshold 0.7 (set below): reward 1 at the goal, 200-step limit.
 defaults:
   - gym
+  - override /algo@_global_.algo: ac_tabular  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 id: FrozenLake-v1

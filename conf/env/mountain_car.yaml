@@ -1,6 +1,7 @@
 # gymnasium's MountainCarContinuous-v0 (paper Sec. V-B), reproduced bit for bit by a batched twin.
 defaults:
   - mountain_car_schema
+  - override /algo@_global_.algo: ac_nn  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 name: mountain_car

@@ -2,6 +2,7 @@
 # Threshold -110 (registered): -1 per step, 200-step limit; 200 episodes is <= 40,000 env steps.
 defaults:
   - gym
+  - override /algo@_global_.algo: ac_nn  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 id: MountainCar-v0

@@ -1,6 +1,7 @@
 # The paper's 10x10 puddle-jump gridworld (Sec. V-A); see docs/configuration.md for why each default.
 defaults:
   - puddle_jump_schema
+  - override /algo@_global_.algo: ac_tabular  # the learner this env defaults to; algo= on the command line wins
   - _self_
 
 name: puddle_jump

@@ -1,7 +1,4 @@
-"""Environments. Importing this package registers them with gymnasium."""
+"""Environments: the env registry (``registry.py``), one module per env, and their helpers.
 
-import gymnasium as gym
-
-if "pba_bench/PuddleJump-v0" not in gym.registry:
-    gym.register(id="pba_bench/PuddleJump-v0", entry_point="pba_bench.envs.puddle_jump:PuddleJumpEnv",
-                 max_episode_steps=500)
+The gymnasium id ``pba_bench/PuddleJump-v0`` is registered by ``import pba_bench`` itself.
+"""

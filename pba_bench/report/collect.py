@@ -8,7 +8,7 @@ from pathlib import Path
 import numpy as np
 import pandas as pd
 
-from pba_bench import build, files
+from pba_bench import build, files, packed
 from pba_bench.config import plain
 from pba_bench.errors import DamagedRunError, NoRunsError
 from pba_bench.sweep import NON_RESULT_KEYS, check_summary, flatten
@@ -64,42 +64,11 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
     rows, curves, problems = [], {}, []
     versions: dict[str, set] = {}  # algo -> numerics versions seen
     for top in dirs:
-        top = Path(top)
-        if not top.is_dir():
-            problems.append(f"{top}: not a folder")
-            continue
-        for run_dir in run_dirs(top):
-            try:
-                summary = files.read_summary(run_dir)
-                config, record = build.read_recorded_data(run_dir / files.CONFIG)
-            except DamagedRunError as exc:  # user data: name it, keep going
-                unfinished = " (not finished, or damaged)" if str(exc) == f"{files.SUMMARY} missing" else ""
-                problems.append(f"{run_dir}: {exc}{unfinished}; skipped")
+        with packed.readable(top) as folder:  # a packed study reads as the folders it holds
+            if not folder.is_dir():
+                problems.append(f"{top}: not a folder")
                 continue
-            if config.get("task", "train") != "train":
-                continue
-            try:
-                check_summary(summary, plain(config))
-            except DamagedRunError as exc:
-                problems.append(f"{run_dir}: {exc}; skipped")
-                continue
-            if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
-                continue
-            versions.setdefault(config["algo"]["name"], set()).add(record["numerics_version"])
-            key = str(run_dir)
-            row = {"run": key, **flatten(config), **flatten(summary)}
-            if files.curve_pruned(run_dir):  # removed on purpose: the summary row is all there is
-                rows.append(row)
-                continue
-            try:
-                curve = files.read_curve(run_dir)
-                if "env_return" not in curve or len(curve) != summary.get("episodes") or \
-                        not np.isfinite(curve["env_return"].to_numpy(float)).all():
-                    raise DamagedRunError(f"{files.CURVE} has the wrong columns or length")
-                curves[key] = curve
-            except (DamagedRunError, ValueError, TypeError) as exc:
-                problems.append(f"{run_dir}: {exc}; its summary is used, its curve is not")
-            rows.append(row)
+            _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds)
     for algo, seen in sorted(versions.items()):
         if len(seen) > 1:
             problems.append(f"runs of algo={algo} were computed with numerics versions {sorted(seen)}: "
@@ -108,3 +77,42 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
         where = ", ".join(str(d) for d in dirs)
         raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}")
     return Collection(runs=pd.DataFrame(rows), curves=curves, problems=problems)
+
+
+def _collect_folder(top: Path, folder: Path, rows: list, curves: dict, problems: list, versions: dict,
+                    seeds: tuple[int, int] | None) -> None:
+    """``collect``'s work on one folder of runs (``folder``: ``top`` itself, or its unpacked copy),
+    naming each run by its place under ``top``."""
+    for run_dir in run_dirs(folder):
+        name = top / run_dir.relative_to(folder)
+        try:
+            summary = files.read_summary(run_dir)
+            config, record = build.read_recorded_data(run_dir / files.CONFIG)
+        except DamagedRunError as exc:  # user data: name it, keep going
+            unfinished = " (not finished, or damaged)" if str(exc) == f"{files.SUMMARY} missing" else ""
+            problems.append(f"{name}: {exc}{unfinished}; skipped")
+            continue
+        if config.get("task", "train") != "train":
+            continue
+        try:
+            check_summary(summary, plain(config))
+        except DamagedRunError as exc:
+            problems.append(f"{name}: {exc}; skipped")
+            continue
+        if seeds is not None and not seeds[0] <= int(config.get("seed", -1)) <= seeds[1]:
+            continue
+        versions.setdefault(config["algo"]["name"], set()).add(record["numerics_version"])
+        key = str(name)
+        row = {"run": key, **flatten(config), **flatten(summary)}
+        if files.curve_pruned(run_dir):  # removed on purpose: the summary row is all there is
+            rows.append(row)
+            continue
+        try:
+            curve = files.read_curve(run_dir)
+            if "env_return" not in curve or len(curve) != summary.get("episodes") or \
+                    not np.isfinite(curve["env_return"].to_numpy(float)).all():
+                raise DamagedRunError(f"{files.CURVE} has the wrong columns or length")
+            curves[key] = curve
+        except (DamagedRunError, ValueError, TypeError) as exc:
+            problems.append(f"{name}: {exc}; its summary is used, its curve is not")
+        rows.append(row)

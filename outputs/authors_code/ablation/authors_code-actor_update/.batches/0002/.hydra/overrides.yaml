@@ -1,5 +1,0 @@
-- setting=authors_code
-- algo.actor_update=softmax
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-actor_update/.batches/0002.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- algo.actor_update=softmax
-- scheme=none
-- seed=25

@@ -1,4 +1,0 @@
-- setting=authors_code
-- algo.actor_update=softmax
-- scheme=pbrs
-- seed=36

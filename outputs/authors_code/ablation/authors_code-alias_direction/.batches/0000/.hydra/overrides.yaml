@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.aliased_cell=[8,9]
-- scheme=none
-- seed=0
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-alias_direction/.batches/0000.yaml

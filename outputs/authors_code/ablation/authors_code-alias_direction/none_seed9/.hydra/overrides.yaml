@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.aliased_cell=[8,9]
-- scheme=none
-- seed=9

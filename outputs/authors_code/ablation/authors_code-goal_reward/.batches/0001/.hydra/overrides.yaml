@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.goal_reward=999.95
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-goal_reward/.batches/0001.yaml

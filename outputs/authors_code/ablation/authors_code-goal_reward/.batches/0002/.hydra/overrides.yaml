@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.goal_reward=999.95
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-goal_reward/.batches/0002.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.goal_reward=999.95
-- scheme=back
-- seed=24

@@ -1,9 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- algo.lr_critic=0.001
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_pba
-- scheme.terminal_potential=0.0
-- scheme=none
-- seed=0
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-learning_rates-potentials/.batches/0000.yaml

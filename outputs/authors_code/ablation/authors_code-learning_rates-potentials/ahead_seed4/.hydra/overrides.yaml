@@ -1,8 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- algo.lr_critic=0.001
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_pba
-- scheme.terminal_potential=0.0
-- scheme=ahead
-- seed=4

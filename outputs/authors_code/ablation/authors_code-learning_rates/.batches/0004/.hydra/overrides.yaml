@@ -1,6 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- algo.lr_critic=0.001
-- scheme=none
-- seed=4
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-learning_rates/.batches/0004.yaml

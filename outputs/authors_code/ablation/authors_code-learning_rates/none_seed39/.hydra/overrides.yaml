@@ -1,5 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- algo.lr_critic=0.001
-- scheme=none
-- seed=39

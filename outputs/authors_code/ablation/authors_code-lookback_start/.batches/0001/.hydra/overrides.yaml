@@ -1,5 +1,0 @@
-- setting=authors_code
-- scheme.lookback_start=zero
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-lookback_start/.batches/0001.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- scheme.lookback_start=zero
-- scheme=pbrs
-- seed=22

@@ -1,5 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- scheme=none
-- seed=4
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-lr_actor_only/.batches/0004.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- algo.lr_actor=0.2
-- scheme=back
-- seed=42

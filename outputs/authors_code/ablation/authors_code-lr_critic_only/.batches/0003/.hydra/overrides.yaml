@@ -1,5 +1,0 @@
-- setting=authors_code
-- algo.lr_critic=0.001
-- scheme=none
-- seed=3
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-lr_critic_only/.batches/0003.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- algo.lr_critic=0.001
-- scheme=none
-- seed=21

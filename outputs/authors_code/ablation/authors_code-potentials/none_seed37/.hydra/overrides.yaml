@@ -1,6 +1,0 @@
-- setting=authors_code
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_pba
-- scheme.terminal_potential=0.0
-- scheme=none
-- seed=37

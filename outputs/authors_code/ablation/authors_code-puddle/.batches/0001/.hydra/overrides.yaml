@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.puddle=block
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-puddle/.batches/0001.yaml

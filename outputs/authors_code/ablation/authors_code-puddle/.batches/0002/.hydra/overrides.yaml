@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.puddle=block
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-puddle/.batches/0002.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.puddle=block
-- scheme=none
-- seed=0

@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.max_episode_steps=500
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code-time_limit/.batches/0001.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.max_episode_steps=500
-- scheme=ahead
-- seed=44

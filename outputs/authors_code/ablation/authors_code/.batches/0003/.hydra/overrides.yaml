@@ -1,4 +1,0 @@
-- setting=authors_code
-- scheme=none
-- seed=3
-- batch_spec=/work/main/outputs/authors_code/ablation/authors_code/.batches/0003.yaml

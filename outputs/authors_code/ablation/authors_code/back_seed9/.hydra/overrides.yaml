@@ -1,3 +1,0 @@
-- setting=authors_code
-- scheme=back
-- seed=9

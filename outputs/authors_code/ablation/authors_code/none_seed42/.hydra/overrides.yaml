@@ -1,3 +1,0 @@
-- setting=authors_code
-- scheme=none
-- seed=42

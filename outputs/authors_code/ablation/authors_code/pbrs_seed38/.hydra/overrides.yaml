@@ -1,3 +1,0 @@
-- setting=authors_code
-- scheme=pbrs
-- seed=38

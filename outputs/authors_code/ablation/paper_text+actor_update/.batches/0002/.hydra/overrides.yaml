@@ -1,5 +1,0 @@
-- setting=paper_text
-- algo.actor_update=taken_action
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+actor_update/.batches/0002.yaml

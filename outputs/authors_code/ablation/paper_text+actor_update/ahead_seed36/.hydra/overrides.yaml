@@ -1,4 +1,0 @@
-- setting=paper_text
-- algo.actor_update=taken_action
-- scheme=ahead
-- seed=36

@@ -1,5 +1,0 @@
-- setting=paper_text
-- env.aliased_cell=[9,8]
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+alias_direction/.batches/0002.yaml

@@ -1,4 +1,0 @@
-- setting=paper_text
-- env.aliased_cell=[9,8]
-- scheme=ahead
-- seed=3

@@ -1,5 +1,0 @@
-- setting=paper_text
-- env.goal_reward=1000.0
-- scheme=none
-- seed=3
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+goal_reward/.batches/0003.yaml

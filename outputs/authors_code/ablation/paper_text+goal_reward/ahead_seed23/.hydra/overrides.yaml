@@ -1,4 +1,0 @@
-- setting=paper_text
-- env.goal_reward=1000.0
-- scheme=ahead
-- seed=23

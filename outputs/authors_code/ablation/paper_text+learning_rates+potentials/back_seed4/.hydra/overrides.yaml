@@ -1,8 +1,0 @@
-- setting=paper_text
-- algo.lr_actor=0.001
-- algo.lr_critic=0.2
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_authors_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_authors_pba
-- scheme.terminal_potential=20.0
-- scheme=back
-- seed=4

@@ -1,6 +1,0 @@
-- setting=paper_text
-- algo.lr_actor=0.001
-- algo.lr_critic=0.2
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+learning_rates/.batches/0001.yaml

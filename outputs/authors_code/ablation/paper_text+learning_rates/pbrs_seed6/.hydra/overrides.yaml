@@ -1,5 +1,0 @@
-- setting=paper_text
-- algo.lr_actor=0.001
-- algo.lr_critic=0.2
-- scheme=pbrs
-- seed=6

@@ -1,5 +1,0 @@
-- setting=paper_text
-- scheme.lookback_start=start_up
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+lookback_start/.batches/0002.yaml

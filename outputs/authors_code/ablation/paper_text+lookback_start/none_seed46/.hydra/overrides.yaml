@@ -1,4 +1,0 @@
-- setting=paper_text
-- scheme.lookback_start=start_up
-- scheme=none
-- seed=46

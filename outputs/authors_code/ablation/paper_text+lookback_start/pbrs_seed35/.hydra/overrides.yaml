@@ -1,4 +1,0 @@
-- setting=paper_text
-- scheme.lookback_start=start_up
-- scheme=pbrs
-- seed=35

@@ -1,5 +1,0 @@
-- setting=paper_text
-- algo.lr_actor=0.001
-- scheme=none
-- seed=3
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+lr_actor_only/.batches/0003.yaml

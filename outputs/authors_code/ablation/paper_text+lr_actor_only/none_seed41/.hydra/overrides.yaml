@@ -1,4 +1,0 @@
-- setting=paper_text
-- algo.lr_actor=0.001
-- scheme=none
-- seed=41

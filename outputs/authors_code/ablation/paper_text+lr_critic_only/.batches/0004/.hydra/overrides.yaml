@@ -1,5 +1,0 @@
-- setting=paper_text
-- algo.lr_critic=0.2
-- scheme=none
-- seed=4
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+lr_critic_only/.batches/0004.yaml

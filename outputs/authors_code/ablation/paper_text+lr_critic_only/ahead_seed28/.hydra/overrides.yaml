@@ -1,4 +1,0 @@
-- setting=paper_text
-- algo.lr_critic=0.2
-- scheme=ahead
-- seed=28

@@ -1,7 +1,0 @@
-- setting=paper_text
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_authors_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_authors_pba
-- scheme.terminal_potential=20.0
-- scheme=none
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+potentials/.batches/0002.yaml

@@ -1,6 +1,0 @@
-- setting=paper_text
-- scheme.state_potential=pba_bench.paper_potentials\:puddle_jump_authors_pbrs
-- scheme.action_potential=pba_bench.paper_potentials\:puddle_jump_authors_pba
-- scheme.terminal_potential=20.0
-- scheme=ahead
-- seed=5

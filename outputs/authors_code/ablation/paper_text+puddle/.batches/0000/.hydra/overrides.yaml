@@ -1,5 +1,0 @@
-- setting=paper_text
-- env.puddle=restart
-- scheme=none
-- seed=0
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+puddle/.batches/0000.yaml

@@ -1,4 +1,0 @@
-- setting=paper_text
-- env.puddle=restart
-- scheme=pbrs
-- seed=3

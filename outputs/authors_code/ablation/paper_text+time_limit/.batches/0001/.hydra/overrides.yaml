@@ -1,5 +1,0 @@
-- setting=paper_text
-- env.max_episode_steps=1001
-- scheme=none
-- seed=1
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text+time_limit/.batches/0001.yaml

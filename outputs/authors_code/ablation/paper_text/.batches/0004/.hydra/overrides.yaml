@@ -1,4 +1,0 @@
-- setting=paper_text
-- scheme=none
-- seed=4
-- batch_spec=/work/main/outputs/authors_code/ablation/paper_text/.batches/0004.yaml

@@ -1,3 +1,0 @@
-- setting=paper_text
-- scheme=ahead
-- seed=38

@@ -1,3 +1,0 @@
-- setting=paper_text
-- scheme=pbrs
-- seed=36

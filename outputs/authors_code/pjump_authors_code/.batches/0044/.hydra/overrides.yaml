@@ -1,5 +1,0 @@
-- setting=authors_code
-- env.p_jump=0.1
-- scheme=none
-- seed=44
-- batch_spec=/work/main/outputs/authors_code/pjump_authors_code/.batches/0044.yaml

@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.p_jump=0.3
-- scheme=back
-- seed=6

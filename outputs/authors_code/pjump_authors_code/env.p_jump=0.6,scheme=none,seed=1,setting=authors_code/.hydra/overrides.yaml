@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.p_jump=0.6
-- scheme=none
-- seed=1

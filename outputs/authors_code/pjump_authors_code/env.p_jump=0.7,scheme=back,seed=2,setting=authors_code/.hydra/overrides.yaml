@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.p_jump=0.7
-- scheme=back
-- seed=2

@@ -1,4 +1,0 @@
-- setting=authors_code
-- env.p_jump=1.0
-- scheme=pbrs
-- seed=34

@@ -1,5 +1,0 @@
-- setting=authors_code
-- scheme=back
-- episodes=200
-- seed=2
-- batch_spec=/work/main/outputs/authors_code/printout/.batches/0002.yaml

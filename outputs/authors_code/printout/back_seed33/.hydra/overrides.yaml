@@ -1,4 +1,0 @@
-- setting=authors_code
-- scheme=back
-- episodes=200
-- seed=33

@@ -1,5 +1,0 @@
-- scheme=none
-- seed=0
-- algo.lr_actor=0.01
-- env.alias=False
-- batch_spec=/work/frozen/outputs/lr_sensitivity/gridworld/.batches/0005.yaml

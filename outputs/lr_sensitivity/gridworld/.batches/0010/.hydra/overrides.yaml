@@ -1,5 +1,0 @@
-- scheme=none
-- seed=1
-- algo.lr_actor=0.05
-- env.alias=True
-- batch_spec=/work/frozen/outputs/lr_sensitivity/gridworld/.batches/0010.yaml

@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=3
-- algo.lr_actor=0.002
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=none
-- seed=11
-- algo.lr_actor=0.002
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=pbrs
-- seed=19
-- algo.lr_actor=0.002
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=12
-- algo.lr_actor=0.01
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=none
-- seed=9
-- algo.lr_actor=0.01
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=4
-- algo.lr_actor=0.01
-- env.alias=True

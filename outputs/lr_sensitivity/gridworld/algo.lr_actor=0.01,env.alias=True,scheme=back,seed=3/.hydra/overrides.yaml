@@ -1,4 +1,0 @@
-- scheme=back
-- seed=3
-- algo.lr_actor=0.01
-- env.alias=True

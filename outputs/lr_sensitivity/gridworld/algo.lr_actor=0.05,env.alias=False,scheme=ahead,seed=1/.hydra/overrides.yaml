@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=1
-- algo.lr_actor=0.05
-- env.alias=False

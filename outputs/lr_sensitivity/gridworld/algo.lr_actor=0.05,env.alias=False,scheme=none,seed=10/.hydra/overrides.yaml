@@ -1,4 +1,0 @@
-- scheme=none
-- seed=10
-- algo.lr_actor=0.05
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=5
-- algo.lr_actor=0.05
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=back
-- seed=2
-- algo.lr_actor=0.05
-- env.alias=True

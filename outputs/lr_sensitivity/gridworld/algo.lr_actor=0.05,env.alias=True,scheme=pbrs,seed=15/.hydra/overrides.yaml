@@ -1,4 +1,0 @@
-- scheme=pbrs
-- seed=15
-- algo.lr_actor=0.05
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=ahead
-- seed=14
-- algo.lr_actor=0.2
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=back
-- seed=1
-- algo.lr_actor=0.2
-- env.alias=False

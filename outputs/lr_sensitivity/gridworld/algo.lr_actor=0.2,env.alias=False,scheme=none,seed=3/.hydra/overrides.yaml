@@ -1,4 +1,0 @@
-- scheme=none
-- seed=3
-- algo.lr_actor=0.2
-- env.alias=False

@@ -1,4 +1,0 @@
-- scheme=back
-- seed=4
-- algo.lr_actor=0.2
-- env.alias=True

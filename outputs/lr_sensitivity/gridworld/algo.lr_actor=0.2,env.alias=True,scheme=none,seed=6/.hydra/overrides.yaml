@@ -1,4 +1,0 @@
-- scheme=none
-- seed=6
-- algo.lr_actor=0.2
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=none
-- seed=8
-- algo.lr_actor=0.2
-- env.alias=True

@@ -1,4 +1,0 @@
-- scheme=pbrs
-- seed=12
-- algo.lr_actor=0.2
-- env.alias=True

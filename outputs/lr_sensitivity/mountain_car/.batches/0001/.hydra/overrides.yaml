@@ -1,7 +1,0 @@
-- env=mountain_car
-- algo=ac_nn
-- scheme=none
-- seed=0
-- algo.lr_actor=0.0001
-- batch_size=120
-- batch_spec=/work/main/outputs/lr_sensitivity/mountain_car/.batches/0001.json

@@ -1,6 +1,0 @@
-- env=mountain_car
-- algo=ac_nn
-- scheme=none
-- seed=15
-- algo.lr_actor=0.0001
-- batch_size=120

@@ -1,6 +1,0 @@
-- env=mountain_car
-- algo=ac_nn
-- scheme=ahead
-- seed=4
-- algo.lr_actor=0.001
-- batch_size=120

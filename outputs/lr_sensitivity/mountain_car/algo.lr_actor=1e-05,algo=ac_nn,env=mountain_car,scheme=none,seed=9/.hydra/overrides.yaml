@@ -1,6 +1,0 @@
-- env=mountain_car
-- algo=ac_nn
-- scheme=none
-- seed=9
-- algo.lr_actor=1e-05
-- batch_size=120

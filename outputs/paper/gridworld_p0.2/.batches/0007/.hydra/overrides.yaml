@@ -1,4 +1,0 @@
-- scheme=none
-- seed=3
-- env.alias=False
-- batch_spec=/work/main/outputs/paper/gridworld_p0.2/.batches/0007.json

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=1
-- env.alias=False

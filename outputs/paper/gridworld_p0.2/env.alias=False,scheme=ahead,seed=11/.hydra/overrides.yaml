@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=11
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=12
-- env.alias=False

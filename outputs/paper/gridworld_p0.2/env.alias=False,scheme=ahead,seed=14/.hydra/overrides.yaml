@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=14
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=18
-- env.alias=False

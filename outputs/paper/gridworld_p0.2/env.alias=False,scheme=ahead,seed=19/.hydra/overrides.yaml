@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=19
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=21
-- env.alias=False

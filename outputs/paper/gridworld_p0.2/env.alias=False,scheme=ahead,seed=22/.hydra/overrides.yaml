@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=22
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=23
-- env.alias=False

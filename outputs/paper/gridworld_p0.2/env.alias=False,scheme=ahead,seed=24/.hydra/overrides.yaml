@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=24
-- env.alias=False

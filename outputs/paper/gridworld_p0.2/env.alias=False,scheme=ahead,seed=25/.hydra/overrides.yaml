@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=25
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=27
-- env.alias=False

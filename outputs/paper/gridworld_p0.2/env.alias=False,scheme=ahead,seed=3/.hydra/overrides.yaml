@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=3
-- env.alias=False

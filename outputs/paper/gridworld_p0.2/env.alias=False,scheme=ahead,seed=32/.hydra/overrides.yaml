@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=32
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=33
-- env.alias=False

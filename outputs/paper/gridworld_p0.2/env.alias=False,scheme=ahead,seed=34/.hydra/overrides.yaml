@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=34
-- env.alias=False

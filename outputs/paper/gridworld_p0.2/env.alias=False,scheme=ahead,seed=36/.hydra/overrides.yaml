@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=36
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=37
-- env.alias=False

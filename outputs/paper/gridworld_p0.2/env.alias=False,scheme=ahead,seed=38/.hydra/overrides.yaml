@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=38
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=4
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=42
-- env.alias=False

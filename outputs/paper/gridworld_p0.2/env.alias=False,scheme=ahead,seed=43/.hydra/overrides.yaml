@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=43
-- env.alias=False

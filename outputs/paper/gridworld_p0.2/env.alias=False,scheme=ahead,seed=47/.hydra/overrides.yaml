@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=47
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=49
-- env.alias=False

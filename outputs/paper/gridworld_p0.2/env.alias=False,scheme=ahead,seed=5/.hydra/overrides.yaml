@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=5
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=6
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=9
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=0
-- env.alias=False

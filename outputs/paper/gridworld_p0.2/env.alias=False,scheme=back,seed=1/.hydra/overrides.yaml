@@ -1,3 +1,0 @@
-- scheme=back
-- seed=1
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=11
-- env.alias=False

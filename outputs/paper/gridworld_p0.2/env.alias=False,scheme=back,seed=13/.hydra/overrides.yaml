@@ -1,3 +1,0 @@
-- scheme=back
-- seed=13
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=15
-- env.alias=False

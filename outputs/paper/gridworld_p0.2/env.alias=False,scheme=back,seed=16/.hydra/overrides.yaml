@@ -1,3 +1,0 @@
-- scheme=back
-- seed=16
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=19
-- env.alias=False

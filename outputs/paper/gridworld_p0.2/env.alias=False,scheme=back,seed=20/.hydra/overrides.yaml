@@ -1,3 +1,0 @@
-- scheme=back
-- seed=20
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=24
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=26
-- env.alias=False

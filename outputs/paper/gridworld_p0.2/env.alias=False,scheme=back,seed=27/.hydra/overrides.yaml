@@ -1,3 +1,0 @@
-- scheme=back
-- seed=27
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=28
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=29
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=3
-- env.alias=False

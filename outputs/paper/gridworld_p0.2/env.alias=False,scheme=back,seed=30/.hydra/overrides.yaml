@@ -1,3 +1,0 @@
-- scheme=back
-- seed=30
-- env.alias=False

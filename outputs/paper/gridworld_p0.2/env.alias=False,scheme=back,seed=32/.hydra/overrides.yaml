@@ -1,3 +1,0 @@
-- scheme=back
-- seed=32
-- env.alias=False

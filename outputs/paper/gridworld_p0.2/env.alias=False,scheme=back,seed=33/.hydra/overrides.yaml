@@ -1,3 +1,0 @@
-- scheme=back
-- seed=33
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=34
-- env.alias=False

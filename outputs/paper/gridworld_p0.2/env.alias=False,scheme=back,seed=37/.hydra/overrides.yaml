@@ -1,3 +1,0 @@
-- scheme=back
-- seed=37
-- env.alias=False

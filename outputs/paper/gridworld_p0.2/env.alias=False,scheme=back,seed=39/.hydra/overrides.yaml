@@ -1,3 +1,0 @@
-- scheme=back
-- seed=39
-- env.alias=False

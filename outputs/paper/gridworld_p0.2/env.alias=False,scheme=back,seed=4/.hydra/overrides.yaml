@@ -1,3 +1,0 @@
-- scheme=back
-- seed=4
-- env.alias=False

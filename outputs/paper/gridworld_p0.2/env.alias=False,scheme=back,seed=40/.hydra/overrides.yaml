@@ -1,3 +1,0 @@
-- scheme=back
-- seed=40
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=44
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=45
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=46
-- env.alias=False

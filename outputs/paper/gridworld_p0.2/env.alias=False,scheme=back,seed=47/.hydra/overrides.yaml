@@ -1,3 +1,0 @@
-- scheme=back
-- seed=47
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=48
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=49
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=6
-- env.alias=False

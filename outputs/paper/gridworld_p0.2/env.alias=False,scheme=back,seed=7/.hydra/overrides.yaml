@@ -1,3 +1,0 @@
-- scheme=back
-- seed=7
-- env.alias=False

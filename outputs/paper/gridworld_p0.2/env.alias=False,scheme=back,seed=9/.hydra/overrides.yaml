@@ -1,3 +1,0 @@
-- scheme=back
-- seed=9
-- env.alias=False

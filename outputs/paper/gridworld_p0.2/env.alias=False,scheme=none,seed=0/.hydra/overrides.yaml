@@ -1,3 +1,0 @@
-- scheme=none
-- seed=0
-- env.alias=False

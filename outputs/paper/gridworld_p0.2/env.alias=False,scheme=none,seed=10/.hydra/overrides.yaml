@@ -1,3 +1,0 @@
-- scheme=none
-- seed=10
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=13
-- env.alias=False

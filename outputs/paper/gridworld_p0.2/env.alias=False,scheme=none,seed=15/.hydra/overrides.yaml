@@ -1,3 +1,0 @@
-- scheme=none
-- seed=15
-- env.alias=False

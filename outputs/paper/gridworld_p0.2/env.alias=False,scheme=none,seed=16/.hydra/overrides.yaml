@@ -1,3 +1,0 @@
-- scheme=none
-- seed=16
-- env.alias=False

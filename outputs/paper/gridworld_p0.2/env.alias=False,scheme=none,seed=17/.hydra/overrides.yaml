@@ -1,3 +1,0 @@
-- scheme=none
-- seed=17
-- env.alias=False

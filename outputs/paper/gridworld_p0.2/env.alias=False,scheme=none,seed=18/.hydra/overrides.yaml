@@ -1,3 +1,0 @@
-- scheme=none
-- seed=18
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=2
-- env.alias=False

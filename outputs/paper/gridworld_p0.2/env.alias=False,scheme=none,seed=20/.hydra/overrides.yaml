@@ -1,3 +1,0 @@
-- scheme=none
-- seed=20
-- env.alias=False

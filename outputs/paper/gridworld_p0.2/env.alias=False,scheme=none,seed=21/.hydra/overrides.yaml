@@ -1,3 +1,0 @@
-- scheme=none
-- seed=21
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=22
-- env.alias=False

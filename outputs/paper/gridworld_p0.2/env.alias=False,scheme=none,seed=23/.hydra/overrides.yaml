@@ -1,3 +1,0 @@
-- scheme=none
-- seed=23
-- env.alias=False

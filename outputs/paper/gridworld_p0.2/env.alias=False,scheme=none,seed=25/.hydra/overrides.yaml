@@ -1,3 +1,0 @@
-- scheme=none
-- seed=25
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=26
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=27
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=29
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=3
-- env.alias=False

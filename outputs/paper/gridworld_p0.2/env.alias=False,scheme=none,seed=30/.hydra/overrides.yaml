@@ -1,3 +1,0 @@
-- scheme=none
-- seed=30
-- env.alias=False

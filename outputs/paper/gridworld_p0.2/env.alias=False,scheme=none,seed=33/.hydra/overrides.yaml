@@ -1,3 +1,0 @@
-- scheme=none
-- seed=33
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=35
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=36
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=37
-- env.alias=False

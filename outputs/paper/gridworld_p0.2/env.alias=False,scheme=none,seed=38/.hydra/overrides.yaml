@@ -1,3 +1,0 @@
-- scheme=none
-- seed=38
-- env.alias=False

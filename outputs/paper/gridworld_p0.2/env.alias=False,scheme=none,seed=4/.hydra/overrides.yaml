@@ -1,3 +1,0 @@
-- scheme=none
-- seed=4
-- env.alias=False

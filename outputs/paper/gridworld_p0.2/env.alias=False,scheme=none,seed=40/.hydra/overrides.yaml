@@ -1,3 +1,0 @@
-- scheme=none
-- seed=40
-- env.alias=False

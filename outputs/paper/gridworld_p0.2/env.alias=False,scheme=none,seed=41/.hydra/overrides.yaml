@@ -1,3 +1,0 @@
-- scheme=none
-- seed=41
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=43
-- env.alias=False

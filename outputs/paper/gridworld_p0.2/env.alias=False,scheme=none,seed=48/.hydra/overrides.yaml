@@ -1,3 +1,0 @@
-- scheme=none
-- seed=48
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=6
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=7
-- env.alias=False

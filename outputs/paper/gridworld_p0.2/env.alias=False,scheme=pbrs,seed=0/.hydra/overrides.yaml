@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=0
-- env.alias=False

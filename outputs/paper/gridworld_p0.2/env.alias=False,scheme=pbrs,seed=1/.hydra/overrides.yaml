@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=1
-- env.alias=False

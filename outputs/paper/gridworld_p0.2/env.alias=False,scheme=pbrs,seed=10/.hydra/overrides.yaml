@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=10
-- env.alias=False

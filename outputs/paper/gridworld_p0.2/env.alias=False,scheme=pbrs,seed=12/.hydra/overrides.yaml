@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=12
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=14
-- env.alias=False

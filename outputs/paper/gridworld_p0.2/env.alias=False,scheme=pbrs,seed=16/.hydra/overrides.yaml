@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=16
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=19
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=22
-- env.alias=False

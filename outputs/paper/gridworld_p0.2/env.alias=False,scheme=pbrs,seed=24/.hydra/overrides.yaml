@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=24
-- env.alias=False

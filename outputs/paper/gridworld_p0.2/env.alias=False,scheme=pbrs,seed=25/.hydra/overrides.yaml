@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=25
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=30
-- env.alias=False

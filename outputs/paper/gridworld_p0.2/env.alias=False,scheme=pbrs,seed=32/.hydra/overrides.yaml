@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=32
-- env.alias=False

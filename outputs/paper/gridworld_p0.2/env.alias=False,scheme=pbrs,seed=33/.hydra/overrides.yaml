@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=33
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=34
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=35
-- env.alias=False

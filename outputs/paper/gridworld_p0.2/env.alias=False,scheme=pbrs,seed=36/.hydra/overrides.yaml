@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=36
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=38
-- env.alias=False

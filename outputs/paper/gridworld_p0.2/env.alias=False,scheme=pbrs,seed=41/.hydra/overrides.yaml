@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=41
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=42
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=46
-- env.alias=False

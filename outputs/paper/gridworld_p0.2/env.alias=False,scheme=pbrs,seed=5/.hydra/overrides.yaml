@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=5
-- env.alias=False

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=6
-- env.alias=False

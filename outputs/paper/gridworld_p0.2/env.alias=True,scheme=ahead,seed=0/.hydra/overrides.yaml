@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=0
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=10
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=13
-- env.alias=True

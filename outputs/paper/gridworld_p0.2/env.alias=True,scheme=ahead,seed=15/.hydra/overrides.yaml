@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=15
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=16
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=17
-- env.alias=True

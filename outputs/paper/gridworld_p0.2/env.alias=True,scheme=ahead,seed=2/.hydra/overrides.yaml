@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=2
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=20
-- env.alias=True

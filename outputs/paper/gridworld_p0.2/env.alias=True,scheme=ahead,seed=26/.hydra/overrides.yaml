@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=26
-- env.alias=True

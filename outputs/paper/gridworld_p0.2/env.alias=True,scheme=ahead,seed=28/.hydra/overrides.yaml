@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=28
-- env.alias=True

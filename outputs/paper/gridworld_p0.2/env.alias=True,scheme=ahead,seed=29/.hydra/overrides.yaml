@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=29
-- env.alias=True

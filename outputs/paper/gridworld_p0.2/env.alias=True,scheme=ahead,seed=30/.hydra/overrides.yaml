@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=30
-- env.alias=True

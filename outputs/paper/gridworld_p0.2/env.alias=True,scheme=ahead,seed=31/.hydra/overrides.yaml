@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=31
-- env.alias=True

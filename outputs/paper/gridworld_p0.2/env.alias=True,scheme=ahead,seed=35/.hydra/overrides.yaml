@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=35
-- env.alias=True

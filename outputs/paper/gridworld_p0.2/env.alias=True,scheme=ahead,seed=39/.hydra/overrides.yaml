@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=39
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=40
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=41
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=44
-- env.alias=True

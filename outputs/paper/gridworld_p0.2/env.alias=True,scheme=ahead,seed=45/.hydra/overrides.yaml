@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=45
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=46
-- env.alias=True

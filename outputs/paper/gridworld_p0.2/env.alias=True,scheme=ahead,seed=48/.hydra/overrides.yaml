@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=48
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=7
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=ahead
-- seed=8
-- env.alias=True

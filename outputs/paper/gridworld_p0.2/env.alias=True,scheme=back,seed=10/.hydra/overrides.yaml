@@ -1,3 +1,0 @@
-- scheme=back
-- seed=10
-- env.alias=True

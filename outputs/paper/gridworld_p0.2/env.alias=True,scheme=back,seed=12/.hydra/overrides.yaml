@@ -1,3 +1,0 @@
-- scheme=back
-- seed=12
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=14
-- env.alias=True

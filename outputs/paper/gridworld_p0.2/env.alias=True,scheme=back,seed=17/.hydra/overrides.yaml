@@ -1,3 +1,0 @@
-- scheme=back
-- seed=17
-- env.alias=True

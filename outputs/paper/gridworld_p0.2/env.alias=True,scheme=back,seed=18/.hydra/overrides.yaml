@@ -1,3 +1,0 @@
-- scheme=back
-- seed=18
-- env.alias=True

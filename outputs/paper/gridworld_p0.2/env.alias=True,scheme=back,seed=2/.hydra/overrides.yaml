@@ -1,3 +1,0 @@
-- scheme=back
-- seed=2
-- env.alias=True

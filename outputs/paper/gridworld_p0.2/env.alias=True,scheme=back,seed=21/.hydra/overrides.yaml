@@ -1,3 +1,0 @@
-- scheme=back
-- seed=21
-- env.alias=True

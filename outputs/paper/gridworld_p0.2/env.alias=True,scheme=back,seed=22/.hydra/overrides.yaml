@@ -1,3 +1,0 @@
-- scheme=back
-- seed=22
-- env.alias=True

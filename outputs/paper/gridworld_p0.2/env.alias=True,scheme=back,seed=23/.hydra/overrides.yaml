@@ -1,3 +1,0 @@
-- scheme=back
-- seed=23
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=25
-- env.alias=True

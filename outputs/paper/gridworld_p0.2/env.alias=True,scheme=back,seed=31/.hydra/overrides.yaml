@@ -1,3 +1,0 @@
-- scheme=back
-- seed=31
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=35
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=36
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=38
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=41
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=42
-- env.alias=True

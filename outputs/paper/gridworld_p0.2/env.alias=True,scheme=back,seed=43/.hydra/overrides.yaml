@@ -1,3 +1,0 @@
-- scheme=back
-- seed=43
-- env.alias=True

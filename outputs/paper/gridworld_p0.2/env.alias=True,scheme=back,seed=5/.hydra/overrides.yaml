@@ -1,3 +1,0 @@
-- scheme=back
-- seed=5
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=back
-- seed=8
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=1
-- env.alias=True

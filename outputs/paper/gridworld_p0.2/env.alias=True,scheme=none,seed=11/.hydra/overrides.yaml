@@ -1,3 +1,0 @@
-- scheme=none
-- seed=11
-- env.alias=True

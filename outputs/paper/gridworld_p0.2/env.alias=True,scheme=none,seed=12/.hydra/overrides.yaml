@@ -1,3 +1,0 @@
-- scheme=none
-- seed=12
-- env.alias=True

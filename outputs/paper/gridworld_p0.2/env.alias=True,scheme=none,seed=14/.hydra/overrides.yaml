@@ -1,3 +1,0 @@
-- scheme=none
-- seed=14
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=19
-- env.alias=True

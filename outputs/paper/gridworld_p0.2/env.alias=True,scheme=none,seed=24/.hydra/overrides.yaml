@@ -1,3 +1,0 @@
-- scheme=none
-- seed=24
-- env.alias=True

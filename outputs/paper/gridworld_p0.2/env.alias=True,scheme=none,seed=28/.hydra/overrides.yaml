@@ -1,3 +1,0 @@
-- scheme=none
-- seed=28
-- env.alias=True

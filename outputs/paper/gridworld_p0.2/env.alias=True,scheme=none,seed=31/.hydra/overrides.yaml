@@ -1,3 +1,0 @@
-- scheme=none
-- seed=31
-- env.alias=True

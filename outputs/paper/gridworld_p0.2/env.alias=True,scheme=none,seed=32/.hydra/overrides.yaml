@@ -1,3 +1,0 @@
-- scheme=none
-- seed=32
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=34
-- env.alias=True

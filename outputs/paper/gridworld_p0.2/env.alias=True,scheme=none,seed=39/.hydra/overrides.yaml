@@ -1,3 +1,0 @@
-- scheme=none
-- seed=39
-- env.alias=True

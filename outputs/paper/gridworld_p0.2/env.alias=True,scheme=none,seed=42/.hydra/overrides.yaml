@@ -1,3 +1,0 @@
-- scheme=none
-- seed=42
-- env.alias=True

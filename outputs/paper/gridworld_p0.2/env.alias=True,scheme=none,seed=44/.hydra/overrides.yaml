@@ -1,3 +1,0 @@
-- scheme=none
-- seed=44
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=45
-- env.alias=True

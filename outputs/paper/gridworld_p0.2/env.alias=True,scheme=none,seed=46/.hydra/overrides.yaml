@@ -1,3 +1,0 @@
-- scheme=none
-- seed=46
-- env.alias=True

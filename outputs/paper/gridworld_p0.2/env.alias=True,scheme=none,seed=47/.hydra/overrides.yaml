@@ -1,3 +1,0 @@
-- scheme=none
-- seed=47
-- env.alias=True

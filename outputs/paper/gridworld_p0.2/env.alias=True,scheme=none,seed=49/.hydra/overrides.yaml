@@ -1,3 +1,0 @@
-- scheme=none
-- seed=49
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=5
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=none
-- seed=8
-- env.alias=True

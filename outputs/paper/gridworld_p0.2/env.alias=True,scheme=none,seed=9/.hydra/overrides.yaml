@@ -1,3 +1,0 @@
-- scheme=none
-- seed=9
-- env.alias=True

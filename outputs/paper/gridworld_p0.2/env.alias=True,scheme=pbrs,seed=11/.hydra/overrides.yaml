@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=11
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=13
-- env.alias=True

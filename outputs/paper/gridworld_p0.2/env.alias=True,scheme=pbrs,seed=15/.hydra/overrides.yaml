@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=15
-- env.alias=True

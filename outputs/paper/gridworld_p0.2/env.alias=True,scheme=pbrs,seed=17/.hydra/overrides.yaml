@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=17
-- env.alias=True

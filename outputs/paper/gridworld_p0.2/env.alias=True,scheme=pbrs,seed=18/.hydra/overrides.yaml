@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=18
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=2
-- env.alias=True

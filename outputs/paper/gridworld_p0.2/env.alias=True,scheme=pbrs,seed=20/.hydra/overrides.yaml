@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=20
-- env.alias=True

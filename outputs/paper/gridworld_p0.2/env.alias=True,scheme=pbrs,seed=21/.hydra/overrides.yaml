@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=21
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=23
-- env.alias=True

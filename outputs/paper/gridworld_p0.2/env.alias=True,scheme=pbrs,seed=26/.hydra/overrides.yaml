@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=26
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=27
-- env.alias=True

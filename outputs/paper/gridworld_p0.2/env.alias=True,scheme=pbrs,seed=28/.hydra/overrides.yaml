@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=28
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=29
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=3
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=31
-- env.alias=True

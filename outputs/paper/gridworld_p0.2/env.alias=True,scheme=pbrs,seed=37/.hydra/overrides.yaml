@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=37
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=39
-- env.alias=True

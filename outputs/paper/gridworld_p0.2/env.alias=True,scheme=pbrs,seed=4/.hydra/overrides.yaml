@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=4
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=40
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=43
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=44
-- env.alias=True

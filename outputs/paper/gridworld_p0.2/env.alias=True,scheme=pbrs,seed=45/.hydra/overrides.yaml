@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=45
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=47
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=48
-- env.alias=True

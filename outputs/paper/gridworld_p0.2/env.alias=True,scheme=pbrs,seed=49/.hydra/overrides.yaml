@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=49
-- env.alias=True

@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=7
-- env.alias=True

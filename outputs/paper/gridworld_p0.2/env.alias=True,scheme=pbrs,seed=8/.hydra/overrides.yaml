@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=8
-- env.alias=True

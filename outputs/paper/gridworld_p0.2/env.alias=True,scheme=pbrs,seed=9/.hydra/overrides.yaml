@@ -1,3 +1,0 @@
-- scheme=pbrs
-- seed=9
-- env.alias=True

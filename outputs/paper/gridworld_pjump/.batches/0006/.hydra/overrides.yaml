@@ -1,4 +1,0 @@
-- env.p_jump=0.1
-- scheme=none
-- seed=6
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0006.json

@@ -1,4 +1,0 @@
-- env.p_jump=0.1
-- scheme=none
-- seed=19
-- batch_spec=/work/main/outputs/paper/gridworld_pjump/.batches/0019.json

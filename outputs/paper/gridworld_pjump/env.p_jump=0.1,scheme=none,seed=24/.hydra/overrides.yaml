@@ -1,3 +1,0 @@
-- env.p_jump=0.1
-- scheme=none
-- seed=24

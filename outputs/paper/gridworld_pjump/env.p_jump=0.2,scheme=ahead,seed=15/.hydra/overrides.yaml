@@ -1,3 +1,0 @@
-- env.p_jump=0.2
-- scheme=ahead
-- seed=15

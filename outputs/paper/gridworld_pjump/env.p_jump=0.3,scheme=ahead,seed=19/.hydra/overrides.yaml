@@ -1,3 +1,0 @@
-- env.p_jump=0.3
-- scheme=ahead
-- seed=19

@@ -1,3 +1,0 @@
-- env.p_jump=0.4
-- scheme=back
-- seed=24

@@ -1,3 +1,0 @@
-- env.p_jump=0.4
-- scheme=pbrs
-- seed=26

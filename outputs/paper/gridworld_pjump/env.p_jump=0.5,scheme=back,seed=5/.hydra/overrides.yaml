@@ -1,3 +1,0 @@
-- env.p_jump=0.5
-- scheme=back
-- seed=5

@@ -1,3 +1,0 @@
-- env.p_jump=0.5
-- scheme=none
-- seed=1

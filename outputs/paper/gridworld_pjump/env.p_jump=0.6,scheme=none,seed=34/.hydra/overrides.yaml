@@ -1,3 +1,0 @@
-- env.p_jump=0.6
-- scheme=none
-- seed=34

@@ -1,3 +1,0 @@
-- env.p_jump=0.6
-- scheme=pbrs
-- seed=31

@@ -1,3 +1,0 @@
-- env.p_jump=0.7
-- scheme=ahead
-- seed=19

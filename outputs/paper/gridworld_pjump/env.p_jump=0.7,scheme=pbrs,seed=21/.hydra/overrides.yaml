@@ -1,3 +1,0 @@
-- env.p_jump=0.7
-- scheme=pbrs
-- seed=21

@@ -1,3 +1,0 @@
-- env.p_jump=0.8
-- scheme=pbrs
-- seed=39

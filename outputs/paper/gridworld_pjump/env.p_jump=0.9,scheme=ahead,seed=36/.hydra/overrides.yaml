@@ -1,3 +1,0 @@
-- env.p_jump=0.9
-- scheme=ahead
-- seed=36

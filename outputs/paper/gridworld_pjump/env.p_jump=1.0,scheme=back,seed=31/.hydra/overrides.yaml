@@ -1,3 +1,0 @@
-- env.p_jump=1.0
-- scheme=back
-- seed=31

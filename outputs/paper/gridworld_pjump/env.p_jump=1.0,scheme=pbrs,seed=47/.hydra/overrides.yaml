@@ -1,3 +1,0 @@
-- env.p_jump=1.0
-- scheme=pbrs
-- seed=47
