@@ -2,9 +2,9 @@
 back to today's form.
 
 A run record (``config.yaml``) is a ``record`` block, then the resolved task config. The block
-holds the numerics version of the code that computed the run (``NUMERICS_VERSIONS``, per algo),
-the package version and the SHA-256 of the config's YAML, so that a truncated or edited file is
-told from a complete one. Reading a record (``read_recorded``, ``read_recorded_data``) migrates legacy forms (records
+holds the numerics version of the code that computed the run (its ``AlgoSpec``'s), the package
+version, the SHA-256 of the config's YAML, so that a truncated or edited file is told from a
+complete one, the CPU it ran on and, for a learner whose spec has one, its code's fingerprint. Reading a record (``read_recorded``, ``read_recorded_data``) migrates legacy forms (records
 from before versioning have no block) and gives every key added since at its schema default,
 which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
 """
@@ -25,20 +25,12 @@ from pba_bench import __version__, config, files, machine, potentials
 from pba_bench.config import require
 from pba_bench.envs import registry
 from pba_bench.errors import ConfigError, DamagedRunError
+from pba_bench.trainers import registry as algos
+from pba_bench.trainers.evaluation import Plan
+from pba_bench.trainers.run import Run
 
-# Bump an algo's entry when the same config and seed would give different numbers (a new kernel,
-# a changed update order); never for new keys whose defaults keep the old numbers. A sweep then
-# treats runs recorded with another version as different runs. Records made before versioning
-# carry no record block and are version 1.
-NUMERICS_VERSIONS = {"ac_tabular": 1, "soft_q": 1, "ac_nn": 2, "sb3_a2c": 1, "sb3_ppo": 1}
-# What a rerun of an algo's training run promises (docs/reproducing.md): EVERY_CPU, the same bytes
-# on every x86-64 CPU with AVX2 and FMA (compiled and fused kernels in a fixed order of operations,
-# no BLAS, no fastmath); ITS_CPU, the same bytes on the CPU model that made the run (SB3 trains in
-# torch float32, whose kernels are chosen per CPU). An experiment's summary (exact analyses solve linear
-# systems with the BLAS of the machine) promises its floats within EXACT_RTOL / EXACT_ATOL.
-EVERY_CPU, ITS_CPU = "every x86-64 CPU with AVX2 and FMA", "the CPU that made it"
-REPRODUCIBLE_ON = {"ac_tabular": EVERY_CPU, "soft_q": EVERY_CPU, "ac_nn": EVERY_CPU, "sb3_a2c": ITS_CPU,
-                   "sb3_ppo": ITS_CPU}
+# An experiment's summary (exact analyses solve linear systems with the BLAS of the machine)
+# promises its floats within these; a training run what its AlgoSpec's ``reproducible_on`` says.
 EXACT_RTOL, EXACT_ATOL = 1e-9, 1e-12
 RECORD_KEY = "record"
 RECORD_FIELDS = {"numerics_version", "package_version", "config_sha256"}
@@ -46,8 +38,17 @@ UNVERSIONED = {"numerics_version": 1, "package_version": None}
 
 
 def numerics_version(cfg: DictConfig | dict) -> int:
-    """The numerics version this code computes a config's results with."""
-    return NUMERICS_VERSIONS[cfg["algo"]["name"]]
+    """The numerics version this code computes a config's results with (its algo's spec). An algo's
+    version is bumped when the same config and seed would give other numbers, never for new keys
+    whose defaults keep the old numbers; records made before versioning read as version 1."""
+    return algos.spec(cfg["algo"]["name"]).numerics_version
+
+
+def fingerprint(cfg) -> str | None:
+    """What identifies the code of a config's learner beyond its numerics version (its spec's
+    ``fingerprint``: a user's module's SHA-256), or None."""
+    algo = algos.spec(cfg["algo"]["name"])
+    return algo.fingerprint(config.plain(cfg)) if algo.fingerprint else None
 
 
 def _digest(body: str) -> str:
@@ -59,6 +60,9 @@ def record_text(cfg: DictConfig) -> str:
     body = files.yaml_text(config.data(cfg))
     record = {"numerics_version": numerics_version(cfg), "package_version": __version__,
               "config_sha256": _digest(body), "cpu": machine.cpu_model()}
+    learner = fingerprint(cfg)
+    if learner is not None:
+        record["learner_sha256"] = learner
     return files.yaml_text({RECORD_KEY: record}) + body
 
 
@@ -132,8 +136,9 @@ def upgraded(data: dict) -> dict:
     computes the same numbers). ``data`` is left unchanged."""
     data = _upgrade_potentials(copy.deepcopy(data))
     env_spec = registry.ENVS.get(data["env"]["name"])
+    algo_spec = algos.ALGOS.get(data["algo"]["name"])
     groups = {"env": env_spec.schema if env_spec else None,
-              "algo": config.ALGO_SCHEMAS.get(data["algo"]["name"]), "scheme": config.SchemeConfig}
+              "algo": algo_spec.schema if algo_spec else None, "scheme": config.SchemeConfig}
     top = {k: v for k, v in _defaults(config.Config).items() if k not in groups}
     data = {**top, **data}
     for group, schema in groups.items():
@@ -151,14 +156,15 @@ def register_configs() -> None:
     """Store every schema in Hydra's ConfigStore: the core ones and each registered env's."""
     config.register_configs()
     registry.register_schemas()
+    algos.register_schemas()
 
 
-def to_objects(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
-    """The (env, ``potentials.Scheme``, algo) instances a trainer takes, from a validated config."""
+def to_objects(cfg) -> tuple[Any, potentials.Scheme, Any]:
+    """The (env, ``potentials.Scheme``, algo) instances of a validated config."""
     env = registry.spec(cfg.env.name).schema(**config.data(cfg.env))
-    algo = config.ALGO_SCHEMAS[cfg.algo.name](**config.data(cfg.algo))
+    algo = algos.spec(cfg.algo.name).schema(**config.data(cfg.algo))
     if hasattr(algo, "hidden"):
-        algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Member
+        algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Run
     return env, potentials.from_config(cfg.scheme, cfg.env.name), algo
 
 
@@ -167,38 +173,51 @@ def _space_line(space) -> str:
 
 
 def check_spaces(algo_name: str, env) -> None:
-    """``ConfigError`` in one line unless ``algo_name`` can train on the env's spaces (``config.ALGO_SPACES``)."""
+    """``ConfigError`` in one line unless ``algo_name`` can train on the env's spaces (its spec's
+    ``observations`` and ``actions``)."""
     obs_space, act_space = registry.spaces(env)
-    obs_kinds, act_kinds = config.ALGO_SPACES[algo_name]
-    if type(obs_space).__name__ not in obs_kinds or type(act_space).__name__ not in act_kinds:
+    algo = algos.spec(algo_name)
+    obs_kinds, act_kinds = algo.observations, algo.actions
+    if not (algos.fits(obs_space, obs_kinds) and algos.fits(act_space, act_kinds)):
         raise ConfigError(
             f"algo={algo_name} is not allowed: {registry.describe(env)} has observations {_space_line(obs_space)} and "
             f"actions {_space_line(act_space)}; algo={algo_name} trains on {' or '.join(obs_kinds)} observations "
             f"and {' or '.join(act_kinds)} actions")
 
 
-def check(cfg: DictConfig) -> tuple[Any, potentials.Scheme, Any]:
-    """Everything a run could fail on before its first update, raised before any work: the config
-    (``config.validate``), the env's keys (its spec's ``validate``), the algo against the env's
-    spaces and options, and the potential, evaluated where the env's trainers first call it.
-    Returns the (env, scheme, algo) objects it checked, for the trainer."""
+def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
+    """Everything a run could fail on before its first update, raised before any work, in a fixed
+    order: the config's own keys (``config.validate``; Hydra checked the schema's types), the env's
+    keys (its spec's ``validate``), the algo against the env's spaces and its own rules
+    (``trainers.registry.validate``), then the rules that join them, the potential evaluated where
+    the env's trainers first call it. Returns the (env, scheme, algo) objects it checked."""
     cfg = config.plain(cfg)
+    config.validate(cfg)
     env_spec = registry.spec(cfg.env.name)
     env_spec.validate(cfg)
     env = env_spec.schema(**cfg.env)
     check_spaces(cfg.algo.name, env)
+    algos.validate(cfg)
     require(cfg.task != "exact" or env_spec.exact_analysis is not None, "env", env.name,
             f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment=exact")
     require(cfg.task != "soft_q_equivalence" or (env_spec.tabular_model and env_spec.tabular_model(env)), "env",
             registry.describe(env), "an env with a compiled tabular model (the gridworld, FrozenLake, CliffWalking, "
             "Taxi) for experiment=soft_q_equivalence")
-    config.validate(cfg)
     env, scheme, algo = to_objects(cfg)
     require(cfg.scheme.lookback_start == "zero" or env_spec.first_advice_action is not None, "scheme.lookback_start",
             cfg.scheme.lookback_start, f"zero for {registry.describe(env)} (start_up is the gridworld's phi(start, up))")
     if scheme.potential is not None:
         probe(env_spec, scheme.potential, env)
     return env, scheme, algo
+
+
+def make_run(cfg) -> Run:
+    """The ``Run`` of a config, after ``check``: what trainers take (built once per run)."""
+    cfg = config.plain(cfg)
+    env, scheme, algo = check(cfg)
+    return Run(env=env, env_spec=registry.spec(env.name), scheme=scheme, algo=algo, algo_spec=algos.spec(algo.name),
+               seed=int(cfg.seed), episodes=int(cfg.episodes),
+               evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes)), task=cfg.task, config=cfg)
 
 
 def probe(env_spec, potential: potentials.Potential, env) -> None:

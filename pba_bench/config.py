@@ -17,7 +17,6 @@ from typing import Any
 
 from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
-from pba_bench import potentials
 from pba_bench.errors import ConfigError
 
 
@@ -77,7 +76,12 @@ class Sb3Config:
     hyperparams: dict[str, Any] = field(default_factory=dict)  # more SB3 constructor arguments
 
 
-SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
+@dataclass
+class ExternalConfig:
+    name: str = "external"
+    train: str = MISSING  # pkg.module:function, train(env, *, seed, episodes, gamma, **hyperparams) (trainers/external.py)
+    gamma: float = 0.99  # the shaping wrappers' discount, handed to the learner too
+    hyperparams: dict[str, Any] = field(default_factory=dict)  # the learner's keyword arguments
 
 TASKS = ("train", "soft_q_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
@@ -106,30 +110,13 @@ class Config:
     eval_episodes: int = 10  # episodes per evaluation point, greedy / mean action (eval.csv)
 
 
-ALGO_SCHEMAS = {"ac_tabular": AcTabularConfig, "soft_q": SoftQConfig, "ac_nn": AcNNConfig,
-                "sb3_a2c": Sb3Config, "sb3_ppo": Sb3Config}
-# The spaces each algo can train on (observation kinds, action kinds), and the schemes it implements
-# (PBA with soft-Q is not in the paper). Stable-Baselines3 learners get shaping from reward
-# wrappers, and look-ahead PBA cannot be one.
-ALGO_SPACES = {"ac_tabular": (("Discrete",), ("Discrete",)), "soft_q": (("Discrete",), ("Discrete",)),
-               "ac_nn": (("Box", "Discrete"), ("Box", "Discrete")),
-               "sb3_a2c": (("Box", "Discrete"), ("Box", "Discrete")), "sb3_ppo": (("Box", "Discrete"), ("Box", "Discrete"))}
-ALGO_SCHEMES = {"ac_tabular": ("none", "pbrs", "ahead", "back"), "soft_q": ("none", "pbrs"),
-                "ac_nn": ("none", "pbrs", "ahead", "back"), "sb3_a2c": ("none", "pbrs", "back"),
-                "sb3_ppo": ("none", "pbrs", "back")}
-
-
 def register_configs() -> None:
-    """Store the core schemas in Hydra's ConfigStore under ``<group>/<name>_schema`` (the env
-    schemas live with their envs: ``pba_bench.envs.registry.register_schemas``)."""
+    """Store the core schemas in Hydra's ConfigStore (the env and algo schemas are stored by their
+    registries: ``pba_bench.envs.registry``, ``pba_bench.trainers.registry``)."""
     from hydra.core.config_store import ConfigStore
 
     cs = ConfigStore.instance()
     cs.store(name="pba_config_schema", node=Config)
-    for name, node in ALGO_SCHEMAS.items():
-        if not name.startswith("sb3_"):
-            cs.store(group="algo", name=f"{name}_schema", node=node)
-    cs.store(group="algo", name="sb3_schema", node=Sb3Config)  # one schema for both SB3 learners
     cs.store(group="scheme", name="scheme_schema", node=SchemeConfig)
 
 
@@ -178,75 +165,21 @@ def require(ok: bool, key: str, value: Any, allowed: str) -> None:
 
 
 def validate(cfg: DictConfig) -> None:
-    """Raise ``ConfigError`` for the first out-of-range or incompatible value of a composed config's
-    own keys; its env's keys and the algo's spaces are checked by ``pba_bench.build.check``."""
-    algo, env, scheme = cfg.algo.name, cfg.env.name, cfg.scheme.name
+    """Raise ``ConfigError`` for the first out-of-range value of a composed config's own keys, the
+    ones every run has; the env's keys, the spaces, the algo's keys and the potentials are checked
+    after it (``pba_bench.build.check``)."""
     require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
     require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
              "seeding, which Stable-Baselines3 uses, takes 32 bits)")
-    require(scheme in ALGO_SCHEMES[algo], "scheme", scheme, f"algo={algo} supports {list(ALGO_SCHEMES[algo])}")
     require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
     require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
     require(cfg.eval_every >= 0, "eval_every", cfg.eval_every, "an integer >= 0 (0: no evaluation episodes)")
     require(cfg.eval_episodes >= 1, "eval_episodes", cfg.eval_episodes, "an integer >= 1")
-    require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
-    for key in ("lr_actor", "lr_critic", "lr"):
-        if key in cfg.algo:
-            require(finite(cfg.algo[key]) and cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key],
-                     "a finite learning rate > 0")
-    if algo == "soft_q":
-        require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
-                 "< 1 for soft_q (with gamma = 1 the entropy bonus can make soft values grow without bound: on "
-                 "the gridworld alpha*ln 5 per step outweighs the -0.05 step cost)")
-        require(finite(cfg.algo.alpha) and cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha,
-                 "a finite temperature > 0")
-        require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
-        require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
-    if algo == "ac_nn":
-        require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
-                 list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
-        require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
-    if algo.startswith("sb3_"):
-        _validate_sb3(cfg)
-    potentials.from_config(cfg.scheme, env)  # imports and checks scheme.potential
+    require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
     require(finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")
-    require(cfg.scheme.terminal_potential == 0.0 or cfg.task == "soft_q_equivalence"
-             or (algo == "ac_tabular" and cfg.task == "train"), "scheme.terminal_potential",
-             cfg.scheme.terminal_potential, "0 (a non-zero terminal potential is only for algo=ac_tabular "
-             "and experiment=soft_q_equivalence)")
     require(cfg.scheme.lookback_start in LOOKBACK_STARTS, "scheme.lookback_start", cfg.scheme.lookback_start,
              f"one of {list(LOOKBACK_STARTS)}")
-    require(cfg.scheme.lookback_start == "zero" or algo == "ac_tabular", "scheme.lookback_start",
-             cfg.scheme.lookback_start, "zero unless algo=ac_tabular (start_up is the gridworld's phi(start, up))")
-    require(cfg.task != "soft_q_equivalence" or algo == "soft_q", "algo", algo, "soft_q for experiment=soft_q_equivalence")
-    require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
-    if algo == "ac_tabular":
-        require(cfg.algo.actor_update in ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
-                 f"one of {list(ACTOR_UPDATES)}")
-
-
-def _validate_sb3(cfg: DictConfig) -> None:
-    import importlib.util
-    import inspect
-
-    algo = cfg.algo.name
-    require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
-             "it needs Stable-Baselines3: pip install -e \".[sb3]\"")
-    import stable_baselines3
-
-    cls = getattr(stable_baselines3, SB3_CLASSES[algo])
-    require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
-             f"one of {', '.join(sorted(cls.policy_aliases))}")
-    hyper = data(cfg.algo.hyperparams)
-    reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
-    if reserved:
-        require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
-                 "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
-    try:
-        inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
-    except TypeError as exc:
-        raise ConfigError(f"algo.hyperparams={hyper} is not allowed: {cls.__name__} says {exc}") from None
 
 
 # Launcher keys (hydra.launcher.<key>) pba-bench checks before a sweep launches anything: the

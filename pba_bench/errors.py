@@ -36,3 +36,7 @@ class DamagedRunError(PbaBenchError, ValueError):
 
 class JobFailedError(PbaBenchError):
     """Jobs of a sweep failed or were killed; the runs of the other jobs are kept."""
+
+
+class LearnerError(PbaBenchError):
+    """A user's learner (``algo=external``) broke its contract: the message names what it returned."""

@@ -34,6 +34,12 @@ def episodes_to_converge_by_successes(reached: np.ndarray, window: int, min_succ
     return _holds_from(counts >= min_successes, window)
 
 
+def early_return(env_return: np.ndarray, n: int) -> float:
+    """The early-learning measure every report uses: the mean env return over the first ``n``
+    episodes (all of them when there are fewer)."""
+    return float(np.asarray(env_return, dtype=float)[:n].mean())
+
+
 def summarize(curve: dict[str, np.ndarray], convergence: dict) -> dict:
     """The deterministic part of ``summary.json``: sizes, early mean return, late success, and the env's
     ``convergence`` fields (``converged``: True, False or None when the env has no rule;
@@ -44,7 +50,7 @@ def summarize(curve: dict[str, np.ndarray], convergence: dict) -> dict:
     return {
         "episodes": int(len(env_return)),
         "env_steps": int(curve["length"].sum()),
-        "mean_return_first_100": float(env_return[:100].mean()),
+        "mean_return_first_100": early_return(env_return, 100),
         "success_rate_last_50": float(reached[-50:].mean()),
         "mean_return_last_10": float(env_return[-10:].mean()),
         "converged": convergence["converged"],

@@ -111,19 +111,25 @@ class Potential:
         return values
 
 
-def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme.potential") -> Potential:
-    """Import ``pkg.module:function`` (or ``pkg.module.function``) and check it takes the arguments
-    of a ``kind`` potential ("state" or "action") plus ``kwargs``; ``ConfigError`` naming ``key``."""
-    kwargs = dict(kwargs or {})
+def import_function(path: str, key: str = "scheme.potential") -> Callable:
+    """The function ``pkg.module:function`` (or ``pkg.module.function``) names; ``ConfigError``
+    naming ``key`` if it cannot be imported."""
     hydra_log = logging.getLogger("hydra.utils")
     hydra_log.disabled = True  # get_method logs each failure; the ConfigError below is the one line
     try:
-        fn = get_method(path.replace(":", "."))
+        return get_method(str(path).replace(":", "."))
     except Exception as exc:  # ImportError, AttributeError, ValueError: all mean "cannot find it"
         raise ConfigError(f"{key}={path} cannot be imported ({type(exc).__name__}: "
                           f"{str(exc).splitlines()[0]}); expected pkg.module:function") from None
     finally:
         hydra_log.disabled = False
+
+
+def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme.potential") -> Potential:
+    """Import ``pkg.module:function`` (or ``pkg.module.function``) and check it takes the arguments
+    of a ``kind`` potential ("state" or "action") plus ``kwargs``; ``ConfigError`` naming ``key``."""
+    kwargs = dict(kwargs or {})
+    fn = import_function(path, key)
     expected = SIGNATURES[kind]
     positional = (None, None) if kind == "state" else (None, None, None)
     try:
@@ -148,9 +154,13 @@ def _needs(scheme: str) -> str:
 
 
 def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict | None = None) -> Potential | None:
-    """The potential a scheme uses (``path`` or the paper's), or None for ``none``."""
-    if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
+    """The potential a scheme uses (``path`` or the paper's), or None for ``none``; ``ConfigError``
+    for a scheme name no code implements (never a silent run without a potential)."""
+    if scheme == "none":
         return None
+    if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
+        raise ConfigError(f"scheme={scheme} is not a known scheme; allowed: none, "
+                          f"{', '.join(STATE_SCHEMES + ACTION_SCHEMES)}")
     return resolve(path or default_path(env_name, scheme), kind_of(scheme), kwargs)
 
 

@@ -1,7 +1,7 @@
 """``pba-bench-rerun RUN_DIR... [--episodes K]``: retrain recorded runs from their ``config.yaml``
 and check that the new results match the stored ones as far as each kind of result promises.
 
-What a run promises (``build.REPRODUCIBLE_ON``): a tabular, soft-Q or ``ac_nn`` run, the same
+What a run promises (its algo's ``AlgoSpec.reproducible_on``): a tabular, soft-Q or ``ac_nn`` run, the same
 bytes on every x86-64 CPU; an SB3 run, the same bytes on the CPU model that made it (its record's
 ``cpu``, or for runs recorded before that, its study's MANIFEST) and on another CPU a retrain with
 the stored columns and number of episodes, the reason printed; an experiment's summary, its
@@ -27,6 +27,7 @@ from pathlib import Path
 
 from pba_bench import build, files, machine, packed, runner
 from pba_bench.errors import PbaBenchError
+from pba_bench.trainers import registry as algos
 
 
 def _first_rows(csv: bytes, k: int) -> bytes:
@@ -80,7 +81,7 @@ def _rerun(run_dir: Path, folder: Path, episodes: int | None) -> tuple[bool, str
             within = f"floats within {build.EXACT_RTOL:g} relative" if exact else "bit for bit"
             return True, f"{run_dir}: summary.json matches ({within}, timing aside)"
         return False, f"{run_dir}: summary.json DIFFERS from the stored one"
-    if build.REPRODUCIBLE_ON[cfg.algo.name] == build.ITS_CPU:
+    if algos.spec(cfg.algo.name).reproducible_on == algos.ITS_CPU:
         made, here = made_on(run_dir, record), machine.cpu_model()
         if made != here:
             return _retrains_like(run_dir, folder, cfg, episodes, made, here)

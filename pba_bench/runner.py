@@ -11,27 +11,14 @@ from omegaconf import DictConfig
 
 from pba_bench import build, config, files, metrics, sweep
 from pba_bench.envs import registry
-from pba_bench.trainers import ac_tabular, evaluation, soft_q
+from pba_bench.trainers.run import Run
 from pba_bench.trainers.result import RunResult
 
 
-def trainer(algo: str):
-    """The ``train`` function of an algo (torch is imported only for the neural trainers)."""
-    if algo == "ac_nn":
-        from pba_bench.trainers import ac_nn
-
-        return ac_nn.train
-    if algo.startswith("sb3_"):
-        from pba_bench.trainers import sb3
-
-        return sb3.train
-    return {"ac_tabular": ac_tabular.train, "soft_q": soft_q.train}[algo]
-
-
-def convergence(env, result: RunResult) -> dict:
+def convergence(run: Run, result: RunResult) -> dict:
     """The env's convergence rule (its spec's ``convergence``): ``converged`` (None when the env
     has no rule), ``episodes_to_converge`` and the rule's own fields."""
-    return registry.spec(env.name).convergence(env, result.curve)
+    return run.env_spec.convergence(run.env, result.curve)
 
 
 def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
@@ -50,39 +37,39 @@ def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
     return run_dir
 
 
-def plan(cfg) -> evaluation.Plan:
-    """The evaluation plan of a config (``eval_every``, ``eval_episodes``)."""
-    return evaluation.Plan(int(cfg.eval_every), int(cfg.eval_episodes))
-
-
-def _finish(run_dir: Path, env, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
+def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
     """Write the curve and ``eval.csv`` (with evaluation), then the summary (last: it marks the run complete)."""
     files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
     evaluated = {}
     if result.evaluation is not None:
         files.write_atomic(run_dir / files.EVAL, files.table_csv_text(result.evaluation))
         evaluated = metrics.summarize_evaluation(result.evaluation)
-    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(env, result)), **evaluated,
-               "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
-                          **(extra_timing or {})}}
+    # Curve columns a learner adds (a user's learner's own keys): recorded, so that the completeness
+    # check of a resumed sweep expects them.
+    extra = {"extra_columns": list(result.extra_columns)} if result.extra_columns else {}
+    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result)), **evaluated,
+               **extra, "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
+                                   **(extra_timing or {})}}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
 
 
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
-    """Check ``cfg`` (``build.check``), run its task, and write the run directory; returns the summary written."""
-    env, scheme, algo = build.check(cfg)
+    """Build ``cfg``'s ``Run`` (``build.make_run``: every check before any work), run its task, and
+    write the run directory; returns the summary written."""
+    run = build.make_run(cfg)
     run_dir = _prepare(cfg, run_dir)
     tic = time.perf_counter()
-    if cfg.task == "train":
-        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), on_progress,
-                                    evaluation=plan(cfg))
-        return _finish(run_dir, env, result, time.perf_counter() - tic)
-    if cfg.task == "soft_q_equivalence":
-        summary = {"task": cfg.task, **soft_q.equivalence(env, algo, int(cfg.seed), int(cfg.episodes),
-                                                          cfg.scheme.terminal_potential, scheme)}
+    if run.task == "train":
+        result = run.algo_spec.train(run, on_progress)
+        return _finish(run_dir, run, result, time.perf_counter() - tic)
+    if run.task == "soft_q_equivalence":
+        from pba_bench.trainers import soft_q
+
+        summary = {"task": run.task, **soft_q.equivalence(run.env, run.algo, run.seed, run.episodes,
+                                                          run.scheme.terminal_potential, run.scheme)}
     else:
-        summary = {"task": cfg.task, **registry.spec(env.name).exact_analysis(env)}
+        summary = {"task": run.task, **run.env_spec.exact_analysis(run.env)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
@@ -92,13 +79,13 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
               announce: Callable[[int, dict], None] | None = None) -> list[dict]:
     """Train packed runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
 
-    Each member is (resolved config, run directory, its overrides). ac_nn members train in
-    lockstep in one ``train_batch`` and must agree on all but seeds, schemes and learning rates
-    (``BatchMismatchError`` naming the key otherwise, before any work); the others run one after
-    another. Each directory also gets the
-    ``.hydra/`` record a solo run would have (``config.yaml``, ``overrides.yaml``).
+    Each member is (resolved config, run directory, its overrides). Members of a lockstep learner
+    (its spec's ``batch_trainer``) train together in one call and must agree on all but its
+    ``batchable_keys`` (``BatchMismatchError`` naming the key otherwise, before any work); the others
+    run one after another. Each directory also gets the ``.hydra/`` record a solo run would have
+    (``config.yaml``, ``overrides.yaml``).
     """
-    objects = [build.check(cfg) for cfg, _, _ in members]
+    runs = [build.make_run(cfg) for cfg, _, _ in members]
     sweep.check_batch([cfg for cfg, _, _ in members])
     dirs = []
     for cfg, run_dir, overrides in members:
@@ -108,11 +95,8 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
         files.write_atomic(run_dir / ".hydra" / "overrides.yaml", files.yaml_text(list(overrides)))
         dirs.append(run_dir)
     summaries = []
-    if objects[0][2].name == "ac_nn":
-        from pba_bench.trainers import ac_nn
-
-        env = objects[0][0]
-        episodes = int(members[0][0].episodes)
+    if runs[0].algo_spec.lockstep:
+        episodes = runs[0].episodes
         tenth = max(1, episodes // 10)
         tic = time.perf_counter()
 
@@ -121,20 +105,17 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
                 print(f"  batch of {len(members)} runs: {done}/{episodes} episodes done by every run "
                       f"({time.perf_counter() - tic:.0f}s)", flush=True)
 
-        results = ac_nn.train_batch(env, [ac_nn.Member(s, a, int(cfg.seed)) for (cfg, _, _), (_, s, a)
-                                          in zip(members, objects)], episodes, progress,
-                                     evaluation=plan(members[0][0]))
+        results = runs[0].algo_spec.train_batch(runs, progress)
         wall = time.perf_counter() - tic
-        for i, (run_dir, result) in enumerate(zip(dirs, results)):
-            summaries.append(_finish(run_dir, env, result, wall, {"batch_size": len(members)}))
+        for i, (run_dir, run, result) in enumerate(zip(dirs, runs, results)):
+            summaries.append(_finish(run_dir, run, result, wall, {"batch_size": len(members)}))
             if announce:
                 announce(i, summaries[-1])
         return summaries
-    for i, ((cfg, _, _), run_dir) in enumerate(zip(members, dirs)):
-        env, scheme, algo = objects[i]
+    for i, (run, run_dir) in enumerate(zip(runs, dirs)):
         tic = time.perf_counter()
-        result = trainer(algo.name)(env, scheme, algo, int(cfg.seed), int(cfg.episodes), evaluation=plan(cfg))
-        summaries.append(_finish(run_dir, env, result, time.perf_counter() - tic))
+        result = run.algo_spec.train(run)
+        summaries.append(_finish(run_dir, run, result, time.perf_counter() - tic))
         if announce:
             announce(i, summaries[-1])
     return summaries

@@ -14,17 +14,11 @@ from omegaconf import DictConfig, OmegaConf
 
 from pba_bench import build, files
 from pba_bench.errors import BatchMismatchError, DamagedRunError, SweepMismatchError
+from pba_bench.trainers import registry as algos
 from pba_bench.trainers.result import columns_for
 
 # Keys that name or present a run but never change what it computes.
 NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec")
-# Keys in which the members of one batched ac_nn job may differ: each agent has its own (and so
-# its own potential, with any scheme.potential_kwargs.*).
-BATCHABLE_KEYS = ("seed", "scheme.name", "scheme.potential", "scheme.state_potential", "scheme.action_potential",
-                  "algo.lr_actor", "algo.lr_critic")
-BATCHABLE_PREFIXES = ("scheme.potential_kwargs.",)
-# Algorithms whose packed members train in lockstep; the others run one after another.
-LOCKSTEP_ALGOS = ("ac_nn",)
 
 
 def result_config(cfg: DictConfig | dict) -> dict:
@@ -79,7 +73,7 @@ def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
         return
     episodes = int(cfg.episodes)
     curve = files.read_curve(run_dir)
-    expected = ["episode", *columns_for(cfg.env.name)]
+    expected = ["episode", *columns_for(cfg.env.name), *summary.get("extra_columns", [])]
     if list(curve.columns) != expected:
         raise DamagedRunError(f"{files.CURVE} has columns {list(curve.columns)}, expected {expected}")
     if len(curve) != episodes or curve.isna().to_numpy().any() or \
@@ -112,6 +106,12 @@ def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
             f"(package {record['package_version']}); this code computes algo={cfg.algo.name} with version "
             f"{build.numerics_version(cfg)}, so its numbers would differ. Choose a new name=... for this "
             "sweep, or pass resume=false to retrain it in place")
+    learner = build.fingerprint(cfg)
+    if learner is not None and record.get("learner_sha256") != learner:
+        raise SweepMismatchError(
+            f"{run_dir} holds a complete run trained by another version of algo.train={cfg.algo.train} (its "
+            f"module's SHA-256 was {str(record.get('learner_sha256'))[:12]}..., it is {learner[:12]}... now); choose "
+            "a new name=... for this sweep, or pass resume=false to retrain it in place")
     diff = differing_keys(stored, result_config(cfg))
     if diff:
         flat_stored, flat_wanted = flatten(stored), flatten(result_config(cfg))
@@ -132,21 +132,26 @@ def is_complete(run_dir: Path, cfg: DictConfig) -> bool:
     return incomplete_reason(run_dir, cfg) is None
 
 
+def _batchable(key: str, patterns: tuple[str, ...]) -> bool:
+    """Whether a flat key is one of ``patterns`` (``prefix.*`` matches every key under ``prefix``)."""
+    return any(key == p or (p.endswith(".*") and key.startswith(p[:-1])) for p in patterns)
+
+
 def _shared(cfg: DictConfig) -> dict:
-    """The flat result keys that lockstep members of one batch share (all but ``BATCHABLE_KEYS``)."""
-    return {k: v for k, v in flatten(result_config(cfg)).items()
-            if k not in BATCHABLE_KEYS and not k.startswith(BATCHABLE_PREFIXES)}
+    """The flat result keys that lockstep members of one batch share (all but the algo's ``batchable_keys``)."""
+    patterns = algos.spec(cfg.algo.name).batchable_keys
+    return {k: v for k, v in flatten(result_config(cfg)).items() if not _batchable(k, patterns)}
 
 
 def batch_key(cfg: DictConfig) -> str | None:
     """Jobs with equal keys may share one packed job; None: never packed (experiments).
 
-    Lockstep (ac_nn) members must agree on everything but ``BATCHABLE_KEYS``; members of other
-    algorithms run one after another, so any training runs of them can share a job.
+    Members of a lockstep learner must agree on everything but its ``batchable_keys``; members of
+    other learners run one after another, so any training runs of them can share a job.
     """
     if cfg.task != "train":
         return None
-    if cfg.algo.name not in LOCKSTEP_ALGOS:
+    if not algos.spec(cfg.algo.name).lockstep:
         return f"sequential:{cfg.algo.name}"
     return repr(sorted(_shared(cfg).items()))
 
@@ -157,9 +162,10 @@ def check_batch(cfgs: list[DictConfig]) -> None:
     first = cfgs[0]
     if any(c.task != "train" for c in cfgs):
         raise BatchMismatchError("task: only training runs (task=train) can be trained as a batch")
-    if all(c.algo.name not in LOCKSTEP_ALGOS for c in cfgs):
+    if all(not algos.spec(c.algo.name).lockstep for c in cfgs):
         return
     shared = _shared(first)
+    batchable = algos.spec(first.algo.name).batchable_keys
     for i, cfg in enumerate(cfgs[1:], start=1):
         other = _shared(cfg)
         for key in sorted(shared.keys() | other.keys()):
@@ -167,4 +173,4 @@ def check_batch(cfgs: list[DictConfig]) -> None:
                 raise BatchMismatchError(
                     f"{key}: members of one lockstep batch must agree on it, but member 0 has "
                     f"{shared.get(key, '<missing>')} and member {i} has {other.get(key, '<missing>')} "
-                    f"(they may differ only in {', '.join(BATCHABLE_KEYS)}, {BATCHABLE_PREFIXES[0]}*)")
+                    f"(they may differ only in {', '.join(batchable)})")

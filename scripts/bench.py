@@ -5,7 +5,7 @@
 
 Rows: tabular AC-PBA compiled vs its plain Python reference loop (same config, same seed);
 compiled soft-Q, against the same plain loop; neural AC-PBA at N agents (agent-steps/s): the fused
-trainer vs the torch batched trainer it replaced (``trainers/ac_nn_torch.py``), vs the plain
+trainer vs the torch batched trainer it replaced (``scripts/ac_nn_torch.py``), vs the plain
 single-agent gymnasium loop and vs Stable-Baselines3's A2C on mountain car (``pip install -e
 ".[bench]"``; the SB3 rows are skipped without it), and fused vs torch on CartPole-v1 (a
 categorical head, one gymnasium env per agent). Ends with FLOPs and bytes per agent-step and the
@@ -24,7 +24,8 @@ from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs.gym_env import GymConfig
-from pba_bench.trainers import ac_nn, ac_nn_torch, ac_tabular, soft_q
+import ac_nn_torch  # noqa: E402  (beside this script: the torch baseline)
+from pba_bench.trainers import ac_nn, ac_tabular, soft_q
 
 
 def steps_per_second(fn, *args) -> tuple[float, int]:

@@ -12,3 +12,13 @@ def compose(overrides: list[str]):
     build.register_configs()
     with initialize_config_dir(config_dir=cli.config_dir(), version_base="1.3"):
         return hydra_compose("config", overrides=overrides)
+
+
+# What an algo needs on the command line to make a run on its own (its own required keys):
+# algo=external names the user's learner, here the shipped example.
+ALGO_NEEDS = {"external": ["algo.train=pba_bench.examples.reinforce:train"]}
+
+
+def algo_overrides(name: str) -> list[str]:
+    """``algo=<name>`` and the overrides that algo requires (``ALGO_NEEDS``)."""
+    return [f"algo={name}", *ALGO_NEEDS.get(name, [])]

@@ -1,5 +1,8 @@
 """Batched neural AC-PBA: equals the plain gymnasium loop, is batch-independent, Adam is Adam."""
 
+import sys
+from pathlib import Path
+
 import numpy as np
 import pytest
 import torch
@@ -7,7 +10,10 @@ import torch
 from pba_bench import files, metrics
 from pba_bench.config import AcNNConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
-from pba_bench.trainers import ac_nn, ac_nn_torch
+from pba_bench.trainers import ac_nn
+
+sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
+import ac_nn_torch  # noqa: E402  (the benchmark's torch baseline, beside scripts/bench.py)
 
 ENV = MountainCarConfig()
 SHORT = MountainCarConfig(max_episode_steps=150)  # the same checks in seconds (the default run)

@@ -82,7 +82,7 @@ def test_the_walk_sees_the_imports_it_should():
     # A guard for the tests below: the walk must see top-level and function-local imports.
     assert "pba_bench.errors" in GRAPH["pba_bench.potentials"]
     assert "pba_bench.sweeper" in GRAPH["hydra_plugins.pba_bench_sweeper.pba_sweeper"]  # a local import
-    assert "pba_bench.trainers.ac_nn" in GRAPH["pba_bench.runner"]
+    assert "pba_bench.trainers.soft_q" in GRAPH["pba_bench.runner"]
 
 
 def test_no_import_cycle():

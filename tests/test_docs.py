@@ -12,6 +12,7 @@ import pytest
 
 from pba_bench import config
 from pba_bench.envs import registry
+from pba_bench.trainers import registry as algo_registry
 
 ROOT = Path(__file__).resolve().parents[1]
 PAGES = [ROOT / "README.md", *sorted((ROOT / "docs").glob("*.md"))]
@@ -93,8 +94,8 @@ def _schemas():
     yield "`scheme`", config.SchemeConfig
     for name, spec in registry.ENVS.items():
         yield f"`env={name}`", spec.schema
-    for name, schema in config.ALGO_SCHEMAS.items():
-        yield f"`algo={name}`", schema
+    for name, algo in algo_registry.ALGOS.items():
+        yield f"`algo={name}`", algo.schema
 
 
 @pytest.mark.parametrize("heading, schema", list(_schemas()), ids=[h for h, _ in _schemas()])

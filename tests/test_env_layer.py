@@ -10,7 +10,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 import pytest
-from composing import compose
+from composing import ALGO_NEEDS, algo_overrides, compose
 
 from pba_bench import build, config, exact, files, potentials, runner
 from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
@@ -19,6 +19,7 @@ from pba_bench.envs.gym_env import GymConfig
 from pba_bench.errors import ConfigError
 from pba_bench.examples import corridor
 from pba_bench.trainers import ac_nn, ac_tabular, soft_q
+from pba_bench.trainers import registry as algo_registry
 
 CORRIDOR = "pba_bench.examples.corridor"
 CORRIDOR_POTENTIALS = [f"scheme.state_potential={CORRIDOR}:closer", f"scheme.action_potential={CORRIDOR}:go_right"]
@@ -37,9 +38,9 @@ CASES = [(name, overrides) for name in registry.ENVS for overrides in EXAMPLES.g
 
 def _supported(name: str, overrides: list[str]) -> list[str]:
     algos = []
-    for algo in config.ALGO_SCHEMAS:
+    for algo in algo_registry.ALGOS:
         try:
-            build.check_spaces(algo, build.to_objects(compose([f"env={name}", f"algo={algo}", *overrides]))[0])
+            build.check_spaces(algo, build.to_objects(compose([f"env={name}", *algo_overrides(algo), *overrides]))[0])
             algos.append(algo)
         except ConfigError as exc:
             assert "is not allowed" in str(exc) and "\n" not in str(exc)
@@ -55,7 +56,7 @@ def test_every_env_runs_every_algo_it_supports(tmp_path, name, overrides):
     assert "ac_nn" in algos and "sb3_a2c" in algos  # every env here has Box or Discrete spaces
     for algo in algos:
         for scheme in ("none", "pbrs"):
-            summary = runner.run(compose([f"env={name}", *overrides, f"algo={algo}", f"scheme={scheme}", "episodes=2",
+            summary = runner.run(compose([f"env={name}", *overrides, *algo_overrides(algo), f"scheme={scheme}", "episodes=2",
                                           "env.max_episode_steps=12"]), tmp_path / f"{algo}_{scheme}")
             assert summary["episodes"] == 2 and (tmp_path / f"{algo}_{scheme}" / files.CURVE).is_file()
 
@@ -63,7 +64,8 @@ def test_every_env_runs_every_algo_it_supports(tmp_path, name, overrides):
 @pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
 def test_a_cli_sweep_runs_every_algo_an_env_supports(tmp_path):
     name, overrides = "gym", EXAMPLES["gym"][0]  # CartPole: every algo but the tabular ones
-    algos = _supported(name, overrides)
+    # (algo=external's own key cannot be swept beside the others; tests/test_external.py sweeps it)
+    algos = [a for a in _supported(name, overrides) if a not in ALGO_NEEDS]
     proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", "-m", f"env={name}", *overrides,
                            f"algo={','.join(algos)}", "scheme=none,pbrs", "episodes=2", "env.max_episode_steps=12",
                            "name=registry"], cwd=tmp_path, capture_output=True, text=True, timeout=600)
@@ -115,7 +117,7 @@ def test_other_finite_envs_train_with_the_plain_loop(monkeypatch):
     assert gym_env.tabular_model(env) is None
     assert tabular.toy_text_model(gym.make("Taxi-v4", fickle_passenger=True)) is None  # draws outside its tables
     calls = []
-    monkeypatch.setattr(ac_tabular, "train_reference", lambda *a, **k: calls.append(a) or "plain")
+    monkeypatch.setattr(ac_tabular, "reference_run", lambda *a, **k: calls.append(a) or "plain")
     assert ac_tabular.train(env, "none", AcTabularConfig(), 0, 3) == "plain" and calls
 
 

@@ -70,11 +70,11 @@ def test_one_update_equals_torch_autograd_and_adam(head_name, scheme):
         reward, term = rng.normal(size=n), np.array([False, step == 2, False])
         phis = [rng.normal(size=n) for _ in range(5)]
         shaped, diverged = np.zeros(n), np.zeros(n, dtype=bool)
-        fused.update(p, m, v, nets.n_policy, nets.pi_w, nets.pi_b, nets.policy_sizes, nets.v_w, nets.v_b,
-                     nets.value_sizes, 0 if head.kind == "gaussian" else 1, head.n, x, x2, action, reward, term, *phis,
-                     codes, gamma, lr_actor, lr_critic, np.ones(n, dtype=bool), 0.1, 0.999, 0.001, 1e-8,
-                     1 / (1 - 0.9 ** step), math.sqrt(1 - 0.999 ** step), acts, acts2, np.zeros_like(acts),
-                     np.zeros(n, dtype=bool), g, spare, grad, shaped, diverged)
+        fused.update(fused.Params(p, m, v), nets.layout(head), fused.Transition(x, x2, action, reward, term, *phis),
+                     fused.Agents(codes, gamma, lr_actor, lr_critic, np.ones(n, dtype=bool)),
+                     fused.AdamStep(0.1, 0.999, 0.001, 1e-8, 1 / (1 - 0.9 ** step), math.sqrt(1 - 0.999 ** step)),
+                     fused.Scratch(acts, acts2, np.zeros_like(acts), np.zeros(n, dtype=bool), g, spare, grad),
+                     shaped, diverged)
         for i, (policy, value) in enumerate(pairs):
             xs = torch.tensor(np.stack([x[i], x2[i]]))
             vals = value(xs)[:, 0]

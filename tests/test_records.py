@@ -1,6 +1,7 @@
 """Run records: versioned config.yaml, legacy and later keys read at their defaults, committed
 results that still resume as complete and rerun bit for bit, and batches that check their members."""
 
+import dataclasses
 import json
 import shutil
 import subprocess
@@ -12,6 +13,7 @@ from omegaconf import OmegaConf
 
 from composing import compose
 from pba_bench import __version__, build, packed, runner, sweep
+from pba_bench.trainers import registry as algos
 from pba_bench.errors import BatchMismatchError, SweepMismatchError
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -29,10 +31,10 @@ def run_cli(cwd, *args, check=True):
 def test_config_yaml_records_the_numerics_and_package_versions(tmp_path):
     run_cli(tmp_path, "episodes=3", "hydra.run.dir=run")
     stored = OmegaConf.load(tmp_path / "run/config.yaml")
-    assert stored.record.numerics_version == build.NUMERICS_VERSIONS["ac_tabular"]
+    assert stored.record.numerics_version == algos.spec("ac_tabular").numerics_version
     assert stored.record.package_version == __version__
     cfg, record = build.read_recorded(tmp_path / "run/config.yaml")
-    assert "record" not in cfg and record["numerics_version"] == build.NUMERICS_VERSIONS["ac_tabular"]
+    assert "record" not in cfg and record["numerics_version"] == algos.spec("ac_tabular").numerics_version
 
 
 @pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
@@ -42,7 +44,7 @@ def test_a_run_of_another_numerics_version_is_not_the_same_run(tmp_path, monkeyp
     run_dir = next((tmp_path / "outputs/sweeps/v").glob("*scheme=back*"))
     cfg, _ = build.read_recorded(run_dir / "config.yaml")
     assert sweep.is_complete(run_dir, cfg)
-    monkeypatch.setitem(build.NUMERICS_VERSIONS, "ac_tabular", 2)
+    monkeypatch.setitem(algos.ALGOS, "ac_tabular", dataclasses.replace(algos.spec("ac_tabular"), numerics_version=2))
     with pytest.raises(SweepMismatchError, match="numerics version 1 .* version 2"):
         sweep.is_complete(run_dir, cfg)
     monkeypatch.undo()

@@ -75,13 +75,16 @@ def _tasks():
 def _algos(task):
     from composing import compose
 
-    from pba_bench import build, config
+    from composing import algo_overrides
+
+    from pba_bench import build
     from pba_bench.errors import ConfigError
+    from pba_bench.trainers import registry as algos
 
     out = []
-    for algo in config.ALGO_SCHEMAS:
+    for algo in algos.ALGOS:
         try:
-            build.check_spaces(algo, build.to_objects(compose([f"env={task}", f"algo={algo}"]))[0])
+            build.check_spaces(algo, build.to_objects(compose([f"env={task}", *algo_overrides(algo)]))[0])
             out.append(algo)
         except ConfigError:
             pass
@@ -100,16 +103,21 @@ def test_the_suite_has_its_four_tasks_and_frozen_lake_runs_the_tabular_learners(
 def test_each_task_trains_each_algo_it_supports_with_evaluation(tmp_path, task, algo):
     from composing import compose
 
-    from pba_bench import config, files, runner
+    from composing import algo_overrides
+
+    from pba_bench import files, runner
+    from pba_bench.trainers import registry as algos
 
     if algo.startswith("sb3_"):
         pytest.importorskip("stable_baselines3")
-    schemes = config.ALGO_SCHEMES[algo]
+    schemes = [s for s in algos.spec(algo).schemes if algo != "external" or s != "ahead"]  # reinforce: no ahead
+    evaluated = algo != "external"  # pba-bench cannot play a user's policy
+    plan = ["eval_every=1", "eval_episodes=2"] if evaluated else []
     for scheme in (schemes[-1], "none"):  # the richest scheme it takes, and the baseline
-        summary = runner.run(compose([f"env={task}", f"algo={algo}", f"scheme={scheme}", "episodes=2",
-                                      "env.max_episode_steps=12", "eval_every=1", "eval_episodes=2"]), tmp_path / scheme)
-        assert summary["episodes"] == 2 and summary["eval_points"] == 2
-        assert (tmp_path / scheme / files.EVAL).is_file()
+        summary = runner.run(compose([f"env={task}", *algo_overrides(algo), f"scheme={scheme}", "episodes=2",
+                                      "env.max_episode_steps=12", *plan]), tmp_path / scheme)
+        assert summary["episodes"] == 2 and summary.get("eval_points", 0) == (2 if evaluated else 0)
+        assert (tmp_path / scheme / files.EVAL).is_file() == evaluated
 
 
 # --- FrozenLake 8x8: PBRS leaves the optimal policy alone, exactly ----------------------------
@@ -189,7 +197,7 @@ def test_tuning_picks_the_best_seed_averaged_return():
 
     from pba_bench.report import suite
 
-    runs = pd.DataFrame({"scheme.name": ["none"] * 4 + ["pbrs"], "algo.lr_actor": [1e-3, 1e-3, 1e-4, 1e-4, 1e-2],
+    runs = pd.DataFrame({"algo.name": ["ac_nn"] * 5, "scheme.name": ["none"] * 4 + ["pbrs"], "algo.lr_actor": [1e-3, 1e-3, 1e-4, 1e-4, 1e-2],
                          "algo.lr_critic": [1e-2] * 5, "mean_return_all": [1.0, 5.0, 2.0, 3.0, 99.0]})
     keys, scores = suite.tuning_scores(runs)
     assert keys == ["algo.lr_actor", "algo.lr_critic"]

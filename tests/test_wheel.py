@@ -16,7 +16,7 @@ pytestmark = pytest.mark.slow  # builds a wheel and a venv, compiles every kerne
 # potentials (the README's example ones, which ship in the wheel too), soft-Q serves none/pbrs only.
 NEEDS = {"env=gym": ["env.id=CartPole-v1", "algo=ac_nn",
                      "scheme.action_potential=pba_bench.examples.cartpole:push_under_the_lean"],
-         "algo=soft_q": ["scheme=pbrs"]}
+         "algo=soft_q": ["scheme=pbrs"], "algo=external": ["algo.train=pba_bench.examples.reinforce:train"]}
 TINY = ["episodes=1", "env.max_episode_steps=20"]
 
 CHECK = r"""
@@ -69,15 +69,16 @@ def test_every_preset_composes_and_every_env_trains_from_the_wheel(wheel_venv, t
 
 
 def test_the_console_scripts_run_from_the_wheel(wheel_venv, tmp_path):
-    solo = _run(wheel_venv, tmp_path, "pba-bench", "env=cartpole", *TINY, "hydra.run.dir=cp")
+    bin_ = wheel_venv / "bin"  # the wheel's own console scripts, never another install's on PATH
+    solo = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench"), "env=cartpole", *TINY, "hydra.run.dir=cp")
     assert solo.returncode == 0, solo.stderr
     assert "gym back ac_nn seed=0" in solo.stdout and (tmp_path / "cp/summary.json").is_file()
-    sweep = _run(wheel_venv, tmp_path, "pba-bench", "-m", "scheme=none,back", "episodes=2", "name=w")
+    sweep = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench"), "-m", "scheme=none,back", "episodes=2", "name=w")
     assert sweep.returncode == 0, sweep.stderr
     assert (tmp_path / "outputs/sweeps/w/convergence_table.md").is_file()
-    report = _run(wheel_venv, tmp_path, "pba-bench-report", "outputs/sweeps/w")
+    report = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench-report"), "outputs/sweeps/w")
     assert report.returncode == 0, report.stderr
-    helped = _run(wheel_venv, tmp_path, "pba-bench", "--help")
+    helped = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench"), "--help")
     assert helped.returncode == 0 and helped.stdout.startswith("usage: pba-bench"), helped.stderr
 
 

@@ -11,7 +11,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
-from pba_bench.report import stats  # noqa: E402
+from pba_bench.report import stats, tables  # noqa: E402
 
 
 def _name(keys, values) -> str:
@@ -73,12 +73,10 @@ def sweep_points(runs: pd.DataFrame, keys: list[str], x_key: str) -> pd.DataFram
     x_col = x_key.split(".")[-1]
     others = [k for k in keys if k != x_key]
     rows = []
+    early = tables.mean_ci("mean_return_first_100", ("mean_return_first_100", "ci_low", "ci_high"))
     for values, g in (runs.groupby(others, sort=True, dropna=False) if others else [((), runs)]):
         for x, s in g.groupby(x_key, sort=True):
-            y = s["mean_return_first_100"].to_numpy(float)
-            low, high = stats.bootstrap_mean_ci(y)
-            rows.append({"group": _name(others, values), x_col: x, "runs": len(y),
-                         "mean_return_first_100": float(y.mean()), "ci_low": low, "ci_high": high})
+            rows.append({"group": _name(others, values), x_col: x, "runs": len(s), **early(s, runs)})
     return pd.DataFrame(rows)
 
 

@@ -24,20 +24,19 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from pba_bench import files
-from pba_bench.report import figures, stats
+from pba_bench import files, metrics
+from pba_bench.report import figures, stats, tables
 from pba_bench.report.collect import Collection, collect
+from pba_bench.trainers import registry as algos
 
 ROW_KEYS = ("env.id", "algo.name", "scheme.name")
 SCHEME_ORDER = ("none", "pbrs", "ahead", "back")
 FIRST_PART = 0.25  # share of the training episodes whose mean return measures early learning
-TUNABLE_KEYS = ("algo.lr_actor", "algo.lr_critic", "algo.lr", "algo.alpha")  # whichever the algo has
 
 
 def first_part_return(curve: pd.DataFrame) -> float:
     """Mean env return over the first ``FIRST_PART`` of a run's episodes (at least one)."""
-    n = max(1, int(len(curve) * FIRST_PART))
-    return float(curve["env_return"].to_numpy(float)[:n].mean())
+    return metrics.early_return(curve["env_return"].to_numpy(float), max(1, int(len(curve) * FIRST_PART)))
 
 
 def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge) -> float:
@@ -63,30 +62,37 @@ def _order(runs: pd.DataFrame) -> pd.DataFrame:
     return runs.assign(_rank=runs["scheme.name"].map(rank)).sort_values(["env.id", "algo.name", "_rank"])
 
 
+def _budget(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    return {"episodes": int(g["episodes"].max()), "env_steps_median": float(g["env_steps"].median())}
+
+
+def _threshold(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    return {"threshold": float(g["converge_threshold"].iloc[0]) if "converge_threshold" in g else np.nan,
+            "env_steps_to_threshold_median": float(np.percentile(g["env_steps_to_converge"].to_numpy(float), 50,
+                                                                 method="lower"))}
+
+
+def _p_vs_none(g: pd.DataFrame, runs: pd.DataFrame) -> dict:
+    """Two-sided permutation p of the first-quarter return against ``none`` of the same env and algo."""
+    env_id, algo, scheme = (g[k].iloc[0] for k in ROW_KEYS)
+    base = runs[(runs["env.id"] == env_id) & (runs["algo.name"] == algo) & (runs["scheme.name"] == "none")]
+    p = (stats.compare_means(g["first_part_return"].to_numpy(float), base["first_part_return"].to_numpy(float))["p_value"]
+         if scheme != "none" and len(base) else np.nan)
+    return {"p_vs_none": p}
+
+
+METRICS = [tables.runs_count, _budget, tables.converged_share, _threshold,
+           tables.mean_ci("first_part_return", ("first_part_return", "first_part_ci_low", "first_part_ci_high")),
+           tables.mean_ci("final_eval_return", ("final_eval_return", "final_eval_ci_low", "final_eval_ci_high"),
+                          finite_only=True),
+           _p_vs_none]
+
+
 def table(runs: pd.DataFrame) -> pd.DataFrame:
-    """One row per (env id, algo, scheme) of ``per_run``'s runs; see the module docstring."""
-    rows = []
-    for (env_id, algo, scheme), g in _order(runs).groupby(list(ROW_KEYS), sort=False):
-        verdicts = g["converged"].dropna().astype(bool)
-        low, high = stats.wilson_interval(int(verdicts.sum()), len(verdicts)) if len(verdicts) else (np.nan, np.nan)
-        steps = np.percentile(g["env_steps_to_converge"].to_numpy(float), 50, method="lower")
-        first = g["first_part_return"].to_numpy(float)
-        f_low, f_high = stats.bootstrap_mean_ci(first)
-        final = g["final_eval_return"].to_numpy(float)
-        e_low, e_high = stats.bootstrap_mean_ci(final) if np.isfinite(final).all() else (np.nan, np.nan)
-        base = runs[(runs["env.id"] == env_id) & (runs["algo.name"] == algo) & (runs["scheme.name"] == "none")]
-        p = (stats.compare_means(first, base["first_part_return"].to_numpy(float))["p_value"]
-             if scheme != "none" and len(base) else np.nan)
-        rows.append({"env": env_id, "algo": algo, "scheme": scheme, "runs": len(g), "episodes": int(g["episodes"].max()),
-                     "env_steps_median": float(g["env_steps"].median()),
-                     "converged_pct": 100 * verdicts.mean() if len(verdicts) else np.nan,
-                     "converged_ci_low_pct": 100 * low, "converged_ci_high_pct": 100 * high,
-                     "threshold": float(g["converge_threshold"].iloc[0]) if "converge_threshold" in g else np.nan,
-                     "env_steps_to_threshold_median": float(steps),
-                     "first_part_return": float(first.mean()), "first_part_ci_low": f_low, "first_part_ci_high": f_high,
-                     "final_eval_return": float(final.mean()), "final_eval_ci_low": e_low, "final_eval_ci_high": e_high,
-                     "p_vs_none": p})
-    out = pd.DataFrame(rows)
+    """One row per (env id, algo, scheme) of ``per_run``'s runs (``tables.build`` with ``METRICS``);
+    see the module docstring."""
+    out = tables.build(_order(runs), list(ROW_KEYS), METRICS, sort=False)
+    out = out.rename(columns=dict(zip(ROW_KEYS, ("env", "algo", "scheme"))))
     tested = out["p_vs_none"].notna()
     out["p_vs_none_adjusted"] = np.nan
     if tested.any():
@@ -143,7 +149,8 @@ def tuning_scores(runs: pd.DataFrame) -> tuple[list[str], pd.DataFrame]:
     over all training episodes ``score`` and ``seeds``), from ``scheme=none`` runs of one env and algo
     with a ``mean_return_all`` column; ``ValueError`` if there are none."""
     none = runs[runs["scheme.name"] == "none"]
-    keys = [k for k in TUNABLE_KEYS if k in none and none[k].notna().all()]
+    tunable = [k for algo in none["algo.name"].unique() for k in algos.spec(algo).tunable_keys]  # the algo's entry
+    keys = [k for k in dict.fromkeys(tunable) if k in none and none[k].notna().all()]
     if none.empty or not keys:
         raise ValueError("no scheme=none runs with learning rates to choose from")
     scores = none.groupby(keys)["mean_return_all"].agg(score="mean", seeds="count").reset_index()

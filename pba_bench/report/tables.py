@@ -1,6 +1,9 @@
-"""Per-group tables: the convergence table (Table 1 on mountain car) and scheme-vs-none comparisons."""
+"""Per-group tables from a list of metrics (``build``): the sweep report's convergence table (Table 1
+on mountain car), the suite's table (``pba_bench.report.suite``), and scheme-vs-none comparisons."""
 
 from __future__ import annotations
+
+from collections.abc import Callable
 
 import numpy as np
 import pandas as pd
@@ -13,32 +16,77 @@ def _label(keys: list[str], values) -> str:
     return ", ".join(f"{k}={v}" for k, v in zip(keys, values)) or "all runs"
 
 
+# A metric is one part of a table row: metric(group, runs) -> {column: value}, from the group's
+# runs (one row each: config keys + summary, and any per-run measures) and all the runs of the
+# table (for comparisons against a baseline). ``build`` makes every report's tables from a list.
+Metric = Callable[[pd.DataFrame, pd.DataFrame], dict]
+
+
+def build(runs: pd.DataFrame, keys: list[str], metrics: list[Metric], sort: bool = True) -> pd.DataFrame:
+    """One row per group of ``runs`` by ``keys`` (all runs when there are none): the keys' values,
+    then each metric's columns in order. ``sort=False`` keeps the groups in the runs' order."""
+    rows = []
+    for values, g in (runs.groupby(keys, sort=sort, dropna=False) if keys else [((), runs)]):
+        row = dict(zip(keys, values if isinstance(values, tuple) else (values,)))
+        for metric in metrics:
+            row.update(metric(g, runs))
+        rows.append(row)
+    return pd.DataFrame(rows)
+
+
+def runs_count(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    """``runs``: how many runs the group holds."""
+    return {"runs": len(g)}
+
+
+def converged(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    """``converged`` (count), then ``converged_share``'s columns."""
+    return {"converged": int(g["converged"].dropna().astype(bool).sum()), **converged_share(g, _)}
+
+
+def converged_share(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    """``converged_pct`` with a Wilson 95 % CI. Runs of an env without a convergence rule
+    (``converged: null``) have no verdict: a group of only those has NaN."""
+    verdicts = g["converged"].dropna()
+    k = int(verdicts.astype(bool).sum())
+    low, high = stats.wilson_interval(k, len(verdicts)) if len(verdicts) else (np.nan, np.nan)
+    return {"converged_pct": 100 * k / len(verdicts) if len(verdicts) else np.nan,
+            "converged_ci_low_pct": 100 * low, "converged_ci_high_pct": 100 * high}
+
+
+def episodes_to_converge(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    """Median and quartiles of the episodes to converge (a run that never converged counts as
+    more than its episodes), and the group's episode budget."""
+    # Never converged = +inf; quartiles by the "lower" method are observed values, so one that
+    # lands on a never-converged run reads "> episodes" instead of interpolating with inf.
+    etc = g["episodes_to_converge"].astype(float).fillna(np.inf).to_numpy()
+    q25, med, q75 = np.percentile(etc, [25, 50, 75], method="lower")
+    return {"episodes_to_converge_median": med, "episodes_to_converge_q25": q25, "episodes_to_converge_q75": q75,
+            "episodes": int(g["episodes"].max())}
+
+
+def mean_ci(column: str, names: tuple[str, str, str] | None = None, finite_only: bool = False) -> Metric:
+    """The group's mean of a per-run column with a 95 % bootstrap CI, as ``names`` (mean, low, high;
+    default ``column``, ``column_ci_low``, ``column_ci_high``); ``finite_only``: no CI unless every
+    value is finite."""
+    mean, low, high = names or (column, f"{column}_ci_low", f"{column}_ci_high")
+
+    def metric(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+        values = g[column].to_numpy(float)
+        ci = (np.nan, np.nan) if finite_only and not np.isfinite(values).all() else stats.bootstrap_mean_ci(values)
+        return {mean: float(values.mean()), low: ci[0], high: ci[1]}
+
+    return metric
+
+
+EARLY_RETURN = mean_ci("mean_return_first_100")  # the sweep report's early-learning measure
+
+
 def convergence_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     """Per group: runs, % converged with a Wilson 95 % CI, episodes to converge (median, IQR; a run
     that never converged counts as more than its episodes), mean return over the first 100 episodes
-    with a bootstrap 95 % CI. Runs of an env without a convergence rule (``converged: null``) have
-    no verdict: a group of only those has no percentage (NaN)."""
-    rows = []
-    for values, g in (runs.groupby(keys, sort=True, dropna=False) if keys else [((), runs)]):
-        n = len(g)
-        verdicts = g["converged"].dropna()
-        k = int(verdicts.astype(bool).sum())
-        low, high = stats.wilson_interval(k, len(verdicts)) if len(verdicts) else (np.nan, np.nan)
-        # Never converged = +inf; quartiles by the "lower" method are observed values, so one that
-        # lands on a never-converged run reads "> episodes" instead of interpolating with inf.
-        etc = g["episodes_to_converge"].astype(float).fillna(np.inf).to_numpy()
-        q25, med, q75 = np.percentile(etc, [25, 50, 75], method="lower")
-        first100 = g["mean_return_first_100"].to_numpy(float)
-        m_low, m_high = stats.bootstrap_mean_ci(first100)
-        rows.append({**dict(zip(keys, values if isinstance(values, tuple) else (values,))),
-                     "runs": n, "converged": k,
-                     "converged_pct": 100 * k / len(verdicts) if len(verdicts) else np.nan,
-                     "converged_ci_low_pct": 100 * low, "converged_ci_high_pct": 100 * high,
-                     "episodes_to_converge_median": med, "episodes_to_converge_q25": q25,
-                     "episodes_to_converge_q75": q75, "episodes": int(g["episodes"].max()),
-                     "mean_return_first_100": float(first100.mean()),
-                     "mean_return_first_100_ci_low": m_low, "mean_return_first_100_ci_high": m_high})
-    return pd.DataFrame(rows)
+    with a bootstrap 95 % CI."""
+    return build(runs, keys, [runs_count, converged, episodes_to_converge, EARLY_RETURN])
 
 
 def _episodes(value: float, episodes: int) -> str:

@@ -21,8 +21,8 @@ agents step their env's compiled twin if its spec has one (mountain car), else o
 each (``pba_bench.envs.vector``), and each agent's potentials get its own info dict. The seed fixes
 the initial networks (``torch.manual_seed``: PyTorch's default init), the env (``reset(seed=seed)``,
 then ``reset()``) and the action noise (``default_rng([seed, 1])``: standard normals, or one
-uniform per categorical draw), identically for every scheme. ``ac_nn_torch`` keeps the torch
-batched trainer this replaced, as the benchmark's baseline.
+uniform per categorical draw), identically for every scheme. ``scripts/ac_nn_torch.py`` keeps the
+torch batched trainer this replaced, as the benchmark's baseline.
 
 ``train_reference`` is the plain single-agent loop over ``gymnasium.make`` with ``nn.Module``s and
 ``torch.optim.Adam``: the oracle the batched trainer is tested against.
@@ -43,7 +43,8 @@ from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
 from pba_bench.errors import BatchMismatchError
-from pba_bench.trainers import evaluation as evaluation_, fused
+from pba_bench.trainers import episodes as episodes_, evaluation as evaluation_, fused
+from pba_bench.trainers import run as run_
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.trainers.spaces import ActionHead, action_head, observation_encoder
 
@@ -160,17 +161,17 @@ def sample(head: ActionHead, out: torch.Tensor, noise: np.ndarray) -> torch.Tens
     return mean + std * torch.from_numpy(np.asarray(noise)).to(out.dtype)
 
 
-def _env_batch(env, seeds: list[int], head: ActionHead):
-    env_spec = registry.spec(env.name)
+def _env_batch(env, env_spec, seeds: list[int], head: ActionHead):
+    """The N agents' envs: the spec's compiled twin where it has one, else one gymnasium env each."""
     if env_spec.batched_twin is not None:
         return env_spec.batched_twin(env, seeds)
     return GymBatch(lambda: env_spec.make(env), seeds, head.for_env)
 
 
-def _layout(env):
+def _layout(env, env_spec=None):
     """(encode, obs width, action head) of an env config's spaces."""
     obs_space, act_space = registry.spaces(env)
-    encode, width = observation_encoder(obs_space, registry.spec(env.name).scale_observation)
+    encode, width = observation_encoder(obs_space, (env_spec or registry.spec(env.name)).scale_observation)
     return encode, width, action_head(act_space)
 
 
@@ -195,6 +196,12 @@ class FusedNets:
         assert end == self.p.shape[1]
         self.width = int(max(self.policy_sizes.max(), self.value_sizes.max()))
         self.layers = len(self.policy_sizes)
+
+    def layout(self, head: ActionHead) -> fused.Layout:
+        """The kernels' view of these networks and of the action head."""
+        kind = fused.GAUSSIAN if head.kind == "gaussian" else fused.CATEGORICAL
+        return fused.Layout(self.n_policy, self.pi_w, self.pi_b, self.policy_sizes, self.v_w, self.v_b,
+                            self.value_sizes, kind, head.n)
 
     @staticmethod
     def _sizes(net: nn.Sequential) -> np.ndarray:
@@ -237,74 +244,84 @@ def deterministic_policy(nets: FusedNets, i: int, encode: Callable, head: Action
     return act
 
 
-def train_batch(env, members: list[Member], episodes: int, on_progress: Callable[[int], None] | None = None,
-                evaluation: evaluation_.Plan | None = None) -> list[RunResult]:
-    """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
-
-    Members share ``hidden`` and ``dtype`` (``BatchMismatchError`` naming the key otherwise); each
-    has its own seed, scheme, learning rates and gamma. Per lockstep the learning happens in two
-    compiled calls (``fused.update`` for every active agent, ``fused.sample`` for the actions);
-    Python steps the env and evaluates potentials. A member whose loss term turns non-finite
-    stops with status ``diverged``; its parameters keep their last finite values. ``evaluation``
-    (a ``Plan``) runs each member's evaluation episodes after its due training episodes.
-    """
-    n = len(members)
-    algo0 = members[0].algo
+def check_shared_networks(algos: list[AcNNConfig]) -> None:
+    """``BatchMismatchError`` naming the key unless every member has the same ``hidden`` and ``dtype``
+    (one stacked network layout and precision per batch)."""
     for key in SHARED_ALGO_KEYS:
-        values = [getattr(m.algo, key) for m in members]
+        values = [getattr(a, key) for a in algos]
         values = [tuple(v) if isinstance(v, list) else v for v in values]  # hidden: list or tuple
         if any(v != values[0] for v in values):
             raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
                                      f"but they have {sorted(set(map(str, values)))}")
-    encode, obs_width, head = _layout(env)
-    nets = FusedNets([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
-                      for m in members], algo0.dtype)
+
+
+def train_batch(env, members: list[Member], episodes: int, on_progress: Callable[[int], None] | None = None,
+                evaluation: evaluation_.Plan | None = None) -> list[RunResult]:
+    """``train_batch_runs`` of ``Run``s made from these objects (one per member)."""
+    runs = [run_.of(env, m.scheme, m.algo, m.seed, episodes, evaluation) for m in members]
+    return train_batch_runs(runs, on_progress)
+
+
+def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
+    """Train every ``Run`` for its episodes in lockstep; one ``RunResult`` per run.
+
+    The runs share their env, episode budget, ``hidden`` and ``dtype`` (``BatchMismatchError``
+    naming the key otherwise); each has its own seed, scheme, learning rates and gamma. Per
+    lockstep the learning happens in two compiled calls (``fused.update`` for every active agent,
+    ``fused.sample`` for the actions); Python steps the env and evaluates potentials. A member whose
+    loss term turns non-finite stops with status ``diverged``; its parameters keep their last
+    finite values. Each run's evaluation plan runs its episodes after its due training episodes.
+    """
+    n = len(runs)
+    env, env_spec, episodes = runs[0].env, runs[0].env_spec, runs[0].episodes
+    algo0 = runs[0].algo
+    check_shared_networks([r.algo for r in runs])
+    encode, obs_width, head = _layout(env, env_spec)
+    nets = FusedNets([init_networks(r.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
+                      for r in runs], algo0.dtype)
     p = nets.p
-    adam_m, adam_v = np.zeros_like(p), np.zeros_like(p)
+    params = fused.Params(p, np.zeros_like(p), np.zeros_like(p))
+    layout = nets.layout(head)
     dt = p.dtype.type  # Adam's arithmetic runs in the parameters' dtype
-    lr_actor = np.array([m.algo.lr_actor for m in members], dtype=p.dtype)
-    lr_critic = np.array([m.algo.lr_critic for m in members], dtype=p.dtype)
-    gamma = np.array([m.algo.gamma for m in members], dtype=np.float64)
-    schemes = [potentials.as_scheme(m.scheme, env) for m in members]
+    schemes = [r.scheme for r in runs]
     codes = np.array([shaping.scheme_id(sc.name) for sc in schemes], dtype=np.int64)
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
-    envs = _env_batch(env, [m.seed for m in members], head)
-    stats = registry.spec(env.name).episode_stats(n)
-    noise = Noise([m.seed for m in members], head)
-    kind = fused.GAUSSIAN if head.kind == "gaussian" else fused.CATEGORICAL
+    envs = _env_batch(env, env_spec, [r.seed for r in runs], head)
+    book = episodes_.Lockstep(n, episodes, env_spec.episode_stats(n), envs.reset,
+                              [evaluation_.Recorder(r) for r in runs])
+    agents = fused.Agents(codes, np.array([r.algo.gamma for r in runs], dtype=np.float64),
+                          np.array([r.algo.lr_actor for r in runs], dtype=p.dtype),
+                          np.array([r.algo.lr_critic for r in runs], dtype=p.dtype), book.active)
+    noise = Noise([r.seed for r in runs], head)
     cols = head.n if head.kind == "gaussian" else 1
     acts, acts2 = np.zeros((n, nets.layers, nets.width), p.dtype), np.zeros((n, nets.layers, nets.width), p.dtype)
-    g, spare = np.zeros((n, nets.width), p.dtype), np.zeros((n, 2, nets.width), p.dtype)
-    grad, shaped, diverged = np.zeros_like(p), np.zeros(n), np.zeros(n, dtype=np.bool_)
+    policy_acts = np.zeros_like(acts)  # the policy's activations where each agent's action was drawn
+    g, spare, grad = np.zeros((n, nets.width), p.dtype), np.zeros((n, 2, nets.width), p.dtype), np.zeros_like(p)
+    shaped, diverged = np.zeros(n), np.zeros(n, dtype=np.bool_)
     everyone = np.arange(n)
 
-    policy_acts = np.zeros_like(acts)  # the policy's activations where each agent's action was drawn
-
-    def draw(x: np.ndarray, agents: np.ndarray, into: np.ndarray) -> np.ndarray:
+    def draw(x: np.ndarray, agents_: np.ndarray, into: np.ndarray) -> np.ndarray:
         out = np.zeros((n, cols))
-        if agents.size:
-            eps = noise.draw(agents).reshape(agents.size, cols)
-            fused.sample(p, nets.pi_w, nets.pi_b, nets.policy_sizes, kind, head.n, x, agents, eps, into, out)
+        if agents_.size:
+            eps = noise.draw(agents_).reshape(agents_.size, cols)
+            fused.sample(p, layout, x, agents_, eps, into, out)
         return out
 
     def env_actions(sampled: np.ndarray) -> np.ndarray:
         return head.env_actions(sampled if head.kind == "gaussian" else sampled[:, 0])
 
-    active = np.ones(n, dtype=bool)
-    status = ["ok"] * n
-    done_episodes = np.zeros(n, dtype=np.int64)
-    curves = [empty_curve(CURVE_COLUMNS + stats.columns) for _ in members]
-    recorders = [evaluation_.Recorder(evaluation, episodes, m.seed) for m in members]
-    steps_done = np.zeros(n, dtype=np.int64)
-    ep_ret, ep_shaped = np.zeros(n), np.zeros(n)
+    def evaluate(i: int) -> tuple:  # agent i's evaluation policy, with the parameters after this step's update
+        return deterministic_policy(nets, i, encode, head), head.for_env
+
+    active = book.active
     envs.reset(everyone)
     obs = envs.observe()
     x = encode(obs)
     action = draw(x, everyone, policy_acts)
     cached = np.ones(n, dtype=bool)  # policy_acts[i] is the policy at agent i's s, with today's parameters
     phi_prev = np.zeros(n)
-    reported, steps = 0, 0
+    steps = 0
     b1, b2, eps_adam = 0.9, 0.999, 1e-8
 
     while active.any():
@@ -325,60 +342,51 @@ def train_batch(env, members: list[Member], episodes: int, on_progress: Callable
         phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, seen_next, infos2)
         steps += 1  # Adam's step count: every active agent has taken the same number
         diverged[:] = False
-        fused.update(p, adam_m, adam_v, nets.n_policy, nets.pi_w, nets.pi_b, nets.policy_sizes, nets.v_w, nets.v_b,
-                     nets.value_sizes, kind, head.n, x, x2, action, reward, term, phi_s, phi_next, phi_sa,
-                     phi_next_sa, phi_prev, codes, gamma, lr_actor, lr_critic, active, dt(1 - b1), dt(b2), dt(1 - b2),
-                     dt(eps_adam), dt(1 / (1 - b1 ** steps)), dt(math.sqrt(1 - b2 ** steps)), acts, acts2, policy_acts,
-                     cached, g, spare, grad, shaped, diverged)
+        fused.update(params, layout,
+                     fused.Transition(x, x2, action, reward, term, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev),
+                     agents, fused.AdamStep(dt(1 - b1), dt(b2), dt(1 - b2), dt(eps_adam), dt(1 / (1 - b1 ** steps)),
+                                            dt(math.sqrt(1 - b2 ** steps))),
+                     fused.Scratch(acts, acts2, policy_acts, cached, g, spare, grad), shaped, diverged)
         if diverged.any():
-            for i in np.flatnonzero(diverged):
-                status[i] = "diverged"
-            active &= ~diverged
+            book.diverge(diverged)
 
-        ep_ret += np.where(active, reward, 0.0)
-        ep_shaped += np.where(active, shaped, 0.0)
-        stats.step(obs2, env_action, active)
-        ended = np.flatnonzero(active & (term | trunc))
-        for i in ended:
-            c = curves[i]
-            length = int(envs.elapsed[i])
-            for column, value in zip(c, (ep_ret[i], ep_shaped[i], length, bool(term[i]), *stats.end(i, length))):
-                c[column].append(value)
-            ep_ret[i] = ep_shaped[i] = 0.0
-            done_episodes[i] += 1
-            steps_done[i] += length
-            if recorders[i].due(int(done_episodes[i])):  # with the parameters after this step's update
-                recorders[i].record(env, int(done_episodes[i]), int(steps_done[i]),
-                                    deterministic_policy(nets, i, encode, head), head.for_env)
-            if done_episodes[i] >= episodes:
-                active[i] = False
-            else:
-                envs.reset([i])
-        restarted = np.zeros(n, dtype=bool)
-        restarted[ended] = active[ended]
+        book.accumulate(reward, shaped, obs2, env_action)
+        restarted = book.end_episodes(term, trunc, envs.elapsed, evaluate)
         obs = envs.observe()
         x = encode(obs)
         post = active & (~ahead | restarted)
         action = np.where(post[:, None], draw(x, np.flatnonzero(post), policy_acts), next_action)  # after the update
         cached = post  # look-ahead's a' was drawn before the update: its activations are stale
         phi_prev = np.where(restarted, 0.0, phi_sa)
-        if on_progress is not None and int(done_episodes.min()) > reported:
-            reported = int(done_episodes.min())
-            on_progress(reported)
+        done = book.slowest_done()
+        if on_progress is not None and done is not None:
+            on_progress(done)
 
     if hasattr(envs, "close"):
         envs.close()
-    results = []
-    for i, c in enumerate(curves):
-        curve = curve_arrays(c)
-        results.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=status[i],
-                                 params={"flat": nets.flat(i)}, evaluation=recorders[i].table()))
-    return results
+    return book.results(lambda i: {"flat": nets.flat(i)})
+
 
 def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
     """One run: the batched trainer with a batch of one."""
     return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress, evaluation)[0]
+
+
+def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """One ``Run``: the batched trainer with a batch of one."""
+    return train_batch_runs([run], on_progress)[0]
+
+
+def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+    """The deterministic policy of a finished run's parameters (``params["flat"]``): the argmax logit
+    (Discrete) or the Gaussian's mean clipped to the bounds (Box), on raw observations; and the
+    action head's map to what ``env.step`` takes."""
+    encode, obs_width, head = _layout(run.env, run.env_spec)
+    nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
+                     run.algo.dtype)
+    nets.p[0] = result.params["flat"]
+    return deterministic_policy(nets, 0, encode, head), head.for_env
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,

@@ -36,6 +36,8 @@ from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import run as run_
+from pba_bench.trainers.episodes import Progress
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
@@ -106,41 +108,43 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
         reached[ep] = terminated
 
 
-def _first_action(env, scheme: potentials.Scheme) -> int:
-    """The action a of phi(s_0, a) that stands for phi(s_-1, a_-1) at a first step, or -1 (zero)."""
-    return registry.spec(env.name).first_advice_action if scheme.lookback_start == "start_up" else -1
+def _first_action(run) -> int:
+    """The action whose phi(s_0, a) is phi(s_-1, a_-1) at a first step, or -1 for phi = 0 there."""
+    return run.env_spec.first_advice_action if run.scheme.lookback_start == "start_up" else -1
 
 
 def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
-    """Train tabular AC-PBA for ``episodes`` episodes; ``on_progress(n)`` after each chunk.
+    """``train_run`` of a ``Run`` made from these objects (``scheme``: a ``potentials.Scheme`` or a
+    scheme name, then with the env's built-in potential)."""
+    return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress)
 
-    Compiled when the env has a tabular model (its spec's ``tabular_model``: the gridworld and
-    gymnasium's toy-text envs), the plain loop (``train_reference``) otherwise.
-    ``scheme``: a ``potentials.Scheme``, or a scheme name (then with the paper's potential).
-    """
-    scheme = potentials.as_scheme(scheme, env)
-    env_spec = registry.spec(env.name)
-    model = env_spec.tabular_model(env) if env_spec.tabular_model else None
+
+def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """Train a ``Run`` (``run.episodes`` episodes): the compiled loop over the env's tabular model,
+    else the plain loop (``reference_run``); one curve row per episode."""
+    env, scheme, algo = run.env, run.scheme, run.algo
+    model = run.env_spec.tabular_model(env) if run.env_spec.tabular_model else None
     if model is None:
-        return train_reference(env, scheme, algo, seed, episodes, on_progress=on_progress, evaluation=evaluation)
+        return reference_run(run, on_progress=on_progress)
     phi_s, phi_sa = registry.potential_tables(env, scheme.potential, model)
-    rng = np.random.default_rng(seed)
+    rng = np.random.default_rng(run.seed)
     theta = np.zeros((model.n_obs, model.n_actions))
     V = np.zeros(model.n_obs)
+    episodes = run.episodes
     curve = zero_curve(episodes)
     chunk = max(1, -(-episodes // CHUNKS))
     m = model
     steps = registry.time_limit(env)
-    recorder = evaluation_.Recorder(evaluation, episodes, seed)
+    recorder = evaluation_.Recorder(run)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
                       m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps, phi_s,
                       phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
-                      ACTOR_UPDATES.index(algo.actor_update), _first_action(env, scheme), scheme.terminal_potential)
+                      ACTOR_UPDATES.index(algo.actor_update), _first_action(run), scheme.terminal_potential)
         if recorder.due(first + count):
-            recorder.record(env, first + count, int(curve["length"][:first + count].sum()),
+            recorder.record(first + count, int(curve["length"][:first + count].sum()),
                             evaluation_.greedy_table_policy(theta))
         if on_progress is not None:
             on_progress(first + count)
@@ -148,10 +152,22 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
                      evaluation=recorder.table())
 
 
+def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+    """The deterministic policy of a finished run: the argmax of theta per observation (and the
+    identity for the env's actions)."""
+    return evaluation_.greedy_table_policy(result.params["theta"]), lambda a: a
+
+
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
                     on_step: Callable[..., None] | None = None,
                     on_progress: Callable[[int], None] | None = None,
                     evaluation: evaluation_.Plan | None = None) -> RunResult:
+    """``reference_run`` of a ``Run`` made from these objects."""
+    return reference_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_step, on_progress)
+
+
+def reference_run(run, on_step: Callable[..., None] | None = None,
+                  on_progress: Callable[[int], None] | None = None) -> RunResult:
     """The same algorithm as a plain Python loop over the env's ``gymnasium.make`` (its spec's ``make``).
 
     The correctness oracle for the compiled loop, and the trainer of finite envs without a tabular
@@ -161,15 +177,15 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
     gets a dict per step: obs, info, action, reward, next_obs, next_info, terminated, truncated
     and shaped_reward (r + F), to compare with wrappers.
     """
-    scheme = potentials.as_scheme(scheme, env)
+    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
     pot = scheme.potential
-    gym_env = registry.spec(env.name).make(env)
+    gym_env = run.env_spec.make(env)
     n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
     theta = np.zeros((n_obs, n_actions))
     V = np.zeros(n_obs)
     probs = np.empty(n_actions)
     code, gamma = shaping.scheme_id(scheme.name), algo.gamma
-    first_action = _first_action(env, scheme)
+    first_action = _first_action(run)
     actor_update = ACTOR_UPDATES.index(algo.actor_update)
     boltzmann = boltzmann_row.py_func
     sample = sample_action.py_func
@@ -182,10 +198,10 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
         return pot(o, info, a)
 
     curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(evaluation, episodes, seed)
+    recorder = evaluation_.Recorder(run)
+    progress = Progress(episodes, on_progress)
     o, info = gym_env.reset(seed=seed)
     rng = gym_env.unwrapped.np_random
-    tenth = max(1, episodes // 10)
     for ep in range(episodes):
         if ep:
             o, info = gym_env.reset()
@@ -223,9 +239,8 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
             o, a = o2, a2
         set_row(curve, ep, ret, shaped_ret, t, terminated)
         if recorder.due(ep + 1):
-            recorder.record(env, ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta))
-        if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
-            on_progress(ep + 1)
+            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta))
+        progress.update(ep + 1)
     gym_env.close()
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V},
                      evaluation=recorder.table())

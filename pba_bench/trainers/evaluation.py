@@ -54,11 +54,12 @@ def seeds(run_seed: int, m: int) -> list[int]:
 
 
 def run_episodes(env_cfg, act: Callable[[np.ndarray], np.ndarray], run_seed: int, m: int,
-                 for_env: Callable = lambda a: a) -> dict[str, np.ndarray]:
-    """m episodes of the env (its spec's ``make``), one per evaluation seed, stepped together;
-    ``act(obs batch) -> actions batch`` is the deterministic policy; ``for_env`` turns one action
-    into what ``env.step`` takes. Returns per-episode ``return``, ``length``, ``terminated``."""
-    env_spec = registry.spec(env_cfg.name)
+                 for_env: Callable = lambda a: a, env_spec=None) -> dict[str, np.ndarray]:
+    """m episodes of the env (``env_spec.make``; by default the spec of ``env_cfg``'s name), one per
+    evaluation seed, stepped together; ``act(obs batch) -> actions batch`` is the deterministic
+    policy; ``for_env`` turns one action into what ``env.step`` takes. Returns per-episode
+    ``return``, ``length``, ``terminated``."""
+    env_spec = env_spec or registry.spec(env_cfg.name)
     batch = GymBatch(lambda: env_spec.make(env_cfg), seeds(run_seed, m), for_env)
     try:
         everyone = np.arange(m)
@@ -79,20 +80,21 @@ def run_episodes(env_cfg, act: Callable[[np.ndarray], np.ndarray], run_seed: int
 
 
 class Recorder:
-    """One run's evaluation points, in ``COLUMNS`` order."""
+    """One run's evaluation points, in ``COLUMNS`` order (a ``Run``'s plan, budget, seed and env)."""
 
-    def __init__(self, plan: Plan | None, total_episodes: int, run_seed: int):
-        self.plan, self.total, self.run_seed = plan or Plan(), total_episodes, run_seed  # None: no evaluation
+    def __init__(self, run):
+        self.plan, self.total, self.run_seed = run.evaluation, run.episodes, run.seed
+        self.env, self.env_spec = run.env, run.env_spec
         self.rows: list[tuple] = []
 
     def due(self, done: int) -> bool:
         """``plan.due`` for this run's budget."""
         return self.plan.due(done, self.total)
 
-    def record(self, env_cfg, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
+    def record(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
                for_env: Callable = lambda a: a) -> None:
         """Run the m episodes of the point after ``done`` training episodes (``env_steps`` steps)."""
-        out = run_episodes(env_cfg, act, self.run_seed, self.plan.episodes, for_env)
+        out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
         self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
                           float(out["length"].mean()), float(out["terminated"].mean())))
 

@@ -19,6 +19,7 @@ Agents are independent, so ``prange`` over them changes no bit.
 from __future__ import annotations
 
 import math
+from collections import namedtuple
 
 import numba
 import numpy as np
@@ -249,14 +250,30 @@ def _head(out, kind, n, action, dlp):
     return out[a] - m - log_(total)
 
 
+# The kernels' arguments, grouped (numba takes namedtuples of arrays and scalars as they are):
+# the parameters and Adam's moments, (N, P) each; the networks' layout and the action head;
+# one lockstep's transition per agent; the agents' own constants; Adam's step constants (in the
+# parameters' dtype); the scratch buffers.
+Params = namedtuple("Params", "p m v")
+Layout = namedtuple("Layout", "n_policy pi_w pi_b pi_sizes v_w v_b v_sizes kind n_act")
+Transition = namedtuple("Transition", "x x2 action reward terminated phi_s phi_next phi_sa phi_next_sa phi_prev")
+Agents = namedtuple("Agents", "codes gamma lr_actor lr_critic active")
+AdamStep = namedtuple("AdamStep", "one_minus_b1 b2 one_minus_b2 eps inv_bc1 bc2_sqrt")
+Scratch = namedtuple("Scratch", "acts acts2 policy_acts cached g spare grad")
+
+
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def update(p, m, v, n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_act, x, x2, action, reward,
-           terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev, codes, gamma, lr_actor, lr_critic, active,
-           one_minus_b1, b2, one_minus_b2, eps, inv_bc1, bc2_sqrt, acts, acts2, policy_acts, cached, g, spare, grad,
-           shaped, diverged):
+def update(params, layout, step, agents, adam, scratch, shaped, diverged):
     """One AC-PBA update of every active agent, in place; ``shaped[i]`` = r + F, ``diverged[i]`` set
-    (and the update skipped) when the agent's loss term is not finite. ``policy_acts[i]`` holds the
-    policy's activations at s when ``cached[i]`` (``sample`` computed them with these parameters)."""
+    (and the update skipped) when the agent's loss term is not finite. ``scratch.policy_acts[i]``
+    holds the policy's activations at s when ``scratch.cached[i]`` (``sample`` computed them with
+    these parameters)."""
+    p, m, v = params
+    n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_act = layout
+    x, x2, action, reward, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev = step
+    codes, gamma, lr_actor, lr_critic, active = agents
+    one_minus_b1, b2, one_minus_b2, eps, inv_bc1, bc2_sqrt = adam
+    acts, acts2, policy_acts, cached, g, spare, grad = scratch
     n_agents = p.shape[0]
     width = x.shape[1]
     for i in prange(n_agents):
@@ -303,10 +320,11 @@ def update(p, m, v, n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_a
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def sample(p, pi_w, pi_b, pi_sizes, kind, n_act, x, agents, noise, acts, out_action):
+def sample(p, layout, x, agents, noise, acts, out_action):
     """Policy samples for ``agents`` at encoded observations ``x``: mean + std * noise (n_act normals
     per agent) or the categorical's inverse CDF at one uniform; ``out_action[i]`` set for those
     agents, and their policy activations left in ``acts[i]``."""
+    pi_w, pi_b, pi_sizes, kind, n_act = layout.pi_w, layout.pi_b, layout.pi_sizes, layout.kind, layout.n_act
     width = x.shape[1]
     for t in prange(agents.shape[0]):
         i = agents[t]

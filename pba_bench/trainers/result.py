@@ -50,7 +50,8 @@ class RunResult:
     """Per-episode curve columns (in file order), env steps taken, final parameters and a status.
 
     ``status`` is ``"ok"`` or ``"diverged"`` (a non-finite loss or value stopped training);
-    ``evaluation`` the evaluation points' columns (``pba_bench.trainers.evaluation``), None without.
+    ``evaluation`` the evaluation points' columns (``pba_bench.trainers.evaluation``), None without;
+    ``extra_columns`` the curve's columns beyond ``columns_for(env)`` (a user's learner's own).
     """
 
     curve: dict[str, np.ndarray]
@@ -58,3 +59,4 @@ class RunResult:
     params: dict[str, np.ndarray] = field(default_factory=dict)
     status: str = "ok"
     evaluation: dict[str, np.ndarray] | None = None
+    extra_columns: tuple[str, ...] = ()

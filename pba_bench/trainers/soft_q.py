@@ -25,6 +25,8 @@ from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import run as run_
+from pba_bench.trainers.episodes import Progress
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100
@@ -82,39 +84,74 @@ def _state_potential(scheme: potentials.Scheme, env) -> potentials.Potential:
     return potentials.resolve(env.state_potential, "state", key="env.state_potential")
 
 
-def observation_potential(env, scheme: potentials.Scheme) -> np.ndarray:
-    """phi_PBRS per observation, for Q0 + phi (states sharing an observation must share their potential)."""
-    model = registry.spec(env.name).tabular_model(env)
+def _observation_table(env, env_spec, scheme: potentials.Scheme) -> tuple[np.ndarray, bool]:
+    """(phi_PBRS per observation, whether the states that share an observation share their potential)."""
+    model = env_spec.tabular_model(env)
     phi_s, _ = registry.potential_tables(env, _state_potential(scheme, env), model)
     phi_obs = np.zeros(model.n_obs)
     phi_obs[model.obs_of] = phi_s
-    if not np.array_equal(phi_obs[model.obs_of], phi_s):
-        raise ConfigError(f"scheme.potential={_state_potential(scheme, env).path} differs between the aliased states: "
+    return phi_obs, bool(np.array_equal(phi_obs[model.obs_of], phi_s))
+
+
+def check_q_init(cfg) -> None:
+    """``ConfigError`` unless ``algo.q_init=potential`` has a state potential with one value per
+    observation (on the aliased gridworld two states share one); part of soft-Q's validation."""
+    if cfg.algo.q_init != "potential":
+        return
+    env_spec = registry.spec(cfg.env.name)
+    env = env_spec.schema(**cfg.env)
+    scheme = potentials.from_config(cfg.scheme, cfg.env.name)
+    potential = _state_potential(scheme, env)
+    if env_spec.tabular_model and env_spec.tabular_model(env) is not None and \
+            not _observation_table(env, env_spec, scheme)[1]:
+        raise ConfigError(f"scheme.potential={potential.path} differs between the aliased states: "
                           "Q0 + phi(obs) (algo.q_init=potential) needs one value per observation")
-    return phi_obs
+
+
+def observation_potential(env, scheme: potentials.Scheme, env_spec=None) -> np.ndarray:
+    """phi_PBRS per observation, for Q0 + phi (``check_q_init`` made sure states sharing an
+    observation share their potential)."""
+    return _observation_table(env, env_spec or registry.spec(env.name), scheme)[0]
 
 
 def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
           record: bool = False, evaluation: evaluation_.Plan | None = None) -> RunResult:
-    """Train tabular soft Q-learning. ``record`` keeps every update (obs, action, lr*delta) in ``params``.
+    """Train tabular soft Q-learning on a ``Run`` made from these objects. ``record`` keeps every
+    update (obs, action, lr*delta) in ``params``; ``terminal_potential`` is phi(terminal) (Prop. 2's
+    experiment shows what breaks without 0).
 
     Compiled when the env has a tabular model, the plain loop (``train_reference``) otherwise.
     ``scheme``: ``pbrs`` shapes with its potential; ``none`` does not shape (its potential, if
     given, is the phi of algo.q_init=potential; else the env's built-in one).
     """
-    scheme = potentials.as_scheme(scheme, env)
-    env_spec = registry.spec(env.name)
-    model = env_spec.tabular_model(env) if env_spec.tabular_model else None
+    return _train(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, terminal_potential, record)
+
+
+def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """Train a ``Run`` (see ``train``)."""
+    return _train(run, on_progress)
+
+
+def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+    """The deterministic policy of a finished run: the argmax of Q per observation (and the identity
+    for the env's actions)."""
+    return evaluation_.greedy_table_policy(result.params["Q"]), lambda a: a
+
+
+def _train(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
+           record: bool = False) -> RunResult:
+    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
+    model = run.env_spec.tabular_model(env) if run.env_spec.tabular_model else None
     if model is None:
-        if record:
-            raise ConfigError(f"env={env.name}: recording soft-Q updates needs a compiled tabular model")
-        return train_reference(env, scheme, algo, seed, episodes, on_progress, terminal_potential, evaluation)
+        if record:  # only experiment=soft_q_equivalence records, and build.check requires a model for it
+            raise ValueError(f"env={env.name}: recording soft-Q updates needs a compiled tabular model")
+        return _reference(run, on_progress, terminal_potential)
     rng = np.random.default_rng(seed)
     phi_s, _ = registry.potential_tables(env, scheme.potential if scheme.name == "pbrs" else None, model)
     Q = np.zeros((model.n_obs, model.n_actions))
     if algo.q_init == "potential":
-        Q += observation_potential(env, scheme)[:, None]
+        Q += observation_potential(env, scheme, run.env_spec)[:, None]
     steps = registry.time_limit(env)
     size = episodes * steps if record else 0
     trace_o, trace_a = np.zeros(size, np.int64), np.zeros(size, np.int64)
@@ -123,7 +160,7 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     chunk = max(1, -(-episodes // CHUNKS))
     k = 0
     m = model
-    recorder = evaluation_.Recorder(evaluation, episodes, seed)
+    recorder = evaluation_.Recorder(run)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
@@ -131,7 +168,7 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
                           phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
                           trace_o, trace_a, trace_dq, k)
         if recorder.due(first + count):
-            recorder.record(env, first + count, int(curve["length"][:first + count].sum()),
+            recorder.record(first + count, int(curve["length"][:first + count].sum()),
                             evaluation_.greedy_table_policy(Q))
         if on_progress is not None:
             on_progress(first + count)
@@ -144,12 +181,17 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
 def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
                     on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
                     evaluation: evaluation_.Plan | None = None) -> RunResult:
+    """``_reference`` of a ``Run`` made from these objects."""
+    return _reference(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, terminal_potential)
+
+
+def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0) -> RunResult:
     """Soft Q-learning as a plain loop over the env's ``gymnasium.make``: the oracle for the compiled
     loop and the trainer of finite envs without a tabular model. One Generator per run
     (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
-    scheme = potentials.as_scheme(scheme, env)
+    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
     pot = scheme.potential if scheme.name == "pbrs" else None
-    gym_env = registry.spec(env.name).make(env)
+    gym_env = run.env_spec.make(env)
     n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
     Q = np.zeros((n_obs, n_actions))
     o, info = gym_env.reset(seed=seed)
@@ -161,8 +203,8 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
     boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
     code = shaping.scheme_id(scheme.name)
     curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(evaluation, episodes, seed)
-    tenth = max(1, episodes // 10)
+    recorder = evaluation_.Recorder(run)
+    progress = Progress(episodes, on_progress)
     for ep in range(episodes):
         if ep:
             o, info = gym_env.reset()
@@ -184,9 +226,8 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
             o, phi = o2, phi_next
         set_row(curve, ep, ret, shaped_ret, t, terminated)
         if recorder.due(ep + 1):
-            recorder.record(env, ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q))
-        if on_progress is not None and ((ep + 1) % tenth == 0 or ep + 1 == episodes):
-            on_progress(ep + 1)
+            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q))
+        progress.update(ep + 1)
     gym_env.close()
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q}, evaluation=recorder.table())
 

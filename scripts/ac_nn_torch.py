@@ -1,7 +1,8 @@
 """The batched neural AC-PBA trainer as it was before the fused kernel: torch ops over an agent axis.
 
-Kept as the benchmark baseline (``scripts/bench.py`` measures the fused trainer against it) and
-as a second, independent implementation. Same algorithm, seeds, noise and env stepping as
+Kept beside ``scripts/bench.py`` as its baseline (the fused trainer is measured against it) and as
+a second, independent implementation; no config reaches it, so it is not part of the package. It
+shares the package's episode bookkeeping (``pba_bench.trainers.episodes.Lockstep``). Same algorithm, seeds, noise and env stepping as
 ``ac_nn.train_batch``; its float32 numbers differ (torch's float32 GEMM, per-op rounding, and
 CPU-specific MKL paths), its float64 ones agree with the plain loop to ~1e-12.
 """
@@ -18,10 +19,10 @@ from torch import nn
 
 from pba_bench import potentials, shaping
 from pba_bench.envs import registry
-from pba_bench.errors import BatchMismatchError
-from pba_bench.trainers.ac_nn import (DTYPES, SHARED_ALGO_KEYS, Member, Noise, _env_batch, _evaluate, _layout,
-                                      _potential_groups, init_networks, log_prob, sample)
-from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
+from pba_bench.trainers.ac_nn import (DTYPES, Member, Noise, _env_batch, _evaluate, _layout, _potential_groups,
+                                      check_shared_networks, init_networks, log_prob, sample)
+from pba_bench.trainers.episodes import Lockstep
+from pba_bench.trainers.result import RunResult
 from pba_bench.trainers.spaces import ActionHead
 
 
@@ -141,12 +142,7 @@ def train_batch(env, members: list[Member], episodes: int,
     """
     n = len(members)
     algo0 = members[0].algo
-    for key in SHARED_ALGO_KEYS:
-        values = [getattr(m.algo, key) for m in members]
-        values = [tuple(v) if isinstance(v, list) else v for v in values]  # hidden: list or tuple
-        if any(v != values[0] for v in values):
-            raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
-                                     f"but they have {sorted(set(map(str, values)))}")
+    check_shared_networks([m.algo for m in members])
     dtype = DTYPES[algo0.dtype]
     encode, obs_width, head = _layout(env)
     params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
@@ -160,16 +156,12 @@ def train_batch(env, members: list[Member], episodes: int,
     codes = np.array([shaping.scheme_id(sc.name) for sc in schemes])
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
-    envs = _env_batch(env, [m.seed for m in members], head)
-    stats = registry.spec(env.name).episode_stats(n)
+    env_spec = registry.spec(env.name)
+    envs = _env_batch(env, env_spec, [m.seed for m in members], head)
+    book = Lockstep(n, episodes, env_spec.episode_stats(n), envs.reset)
+    active = book.active
     noise = Noise([m.seed for m in members], head)
     everyone = np.arange(n)
-
-    active = np.ones(n, dtype=bool)
-    status = ["ok"] * n
-    done_episodes = np.zeros(n, dtype=np.int64)
-    curves = [empty_curve(CURVE_COLUMNS + stats.columns) for _ in members]
-    ep_ret, ep_shaped = np.zeros(n), np.zeros(n)
     envs.reset(everyone)
     obs = envs.observe()
     x = encode(obs)
@@ -178,7 +170,6 @@ def train_batch(env, members: list[Member], episodes: int,
     out = _policy_out(params, x, dtype)
     action = _sample(head, out, noise, everyone)
     phi_prev = torch.zeros(n, dtype=dtype)
-    reported = 0
 
     while active.any():
         act_idx = np.flatnonzero(active)
@@ -218,33 +209,15 @@ def train_batch(env, members: list[Member], episodes: int,
                                      torch.where(sel, t_c, target))
         per_agent = delta * values[:, 0] + target * logp
         # A non-finite loss term marks the agent diverged; its update is never applied.
-        bad = active & ~torch.isfinite(per_agent.detach()).numpy()
-        for i in np.flatnonzero(bad):
-            status[i] = "diverged"
-        active &= ~bad
+        book.diverge(active & ~torch.isfinite(per_agent.detach()).numpy())
         live = torch.from_numpy(active)
         loss = -torch.where(live, per_agent, torch.zeros_like(per_agent)).sum()
         params.zero_grad()
         loss.backward()
         adam.step(active)
 
-        ep_ret += np.where(active, reward, 0.0)
-        ep_shaped += np.where(active, shaped.detach().numpy(), 0.0)
-        stats.step(obs2, env_action, active)
-        ended = np.flatnonzero(active & (term | trunc))
-        for i in ended:
-            c = curves[i]
-            length = int(envs.elapsed[i])
-            for column, value in zip(c, (ep_ret[i], ep_shaped[i], length, bool(term[i]), *stats.end(i, length))):
-                c[column].append(value)
-            ep_ret[i] = ep_shaped[i] = 0.0
-            done_episodes[i] += 1
-            if done_episodes[i] >= episodes:
-                active[i] = False
-            else:
-                envs.reset([i])
-        restarted = np.zeros(n, dtype=bool)
-        restarted[ended] = active[ended]
+        book.accumulate(reward, shaped.detach().numpy(), obs2, env_action)
+        restarted = book.end_episodes(term, trunc, envs.elapsed)
         obs = envs.observe()
         x = encode(obs)
         post = active & (~ahead | restarted)
@@ -253,17 +226,12 @@ def train_batch(env, members: list[Member], episodes: int,
         mask = torch.from_numpy(post) if head.kind == "categorical" else torch.from_numpy(post)[:, None]
         action = torch.where(mask, fresh_action, next_action)
         phi_prev = t(np.where(restarted, 0.0, phi_sa))
-        if on_progress is not None and int(done_episodes.min()) > reported:
-            reported = int(done_episodes.min())
-            on_progress(reported)
+        done = book.slowest_done()
+        if on_progress is not None and done is not None:
+            on_progress(done)
 
     if hasattr(envs, "close"):
         envs.close()
-    results = []
-    for i, c in enumerate(curves):
-        curve = curve_arrays(c)
-        results.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=status[i],
-                                 params={"flat": params.flat[params.agent_of == i].clone()}))
-    return results
+    return book.results(lambda i: {"flat": params.flat[params.agent_of == i].clone()})
 
 

@@ -1,0 +1,229 @@
+"""The algorithm registry: every ``algo=<name>`` choice and its ``AlgoSpec``, the twin of ``EnvSpec``.
+
+A new learner is one module (its ``train_run``, and ``train_batch_runs`` where it trains many runs in
+lockstep), one ``AlgoSpec`` in ``ALGOS`` and one ``conf/algo/<name>.yaml`` naming its schema; the
+tests parametrised over ``ALGOS`` (bad values, determinism, batch = alone, resume, the docs'
+key tables) pick it up. Every table that once repeated an algo's name derives from its entry:
+schemas, spaces, schemes, numerics versions, validation, dispatch, lockstep batching, batchable
+and tunable keys, what a rerun promises. Trainers are named by import path and loaded on first
+use, so that the registry imports neither torch nor Stable-Baselines3.
+"""
+
+from __future__ import annotations
+
+import importlib
+import importlib.util
+import inspect
+from collections.abc import Callable
+from dataclasses import dataclass
+from typing import Any
+
+from pba_bench import config
+from pba_bench.config import finite, require
+from pba_bench.errors import ConfigError
+
+# What a rerun of a training run promises (docs/reproducing.md#what-a-rerun-promises).
+EVERY_CPU = "every x86-64 CPU with AVX2 and FMA"  # compiled/fused code in a fixed order, no BLAS, no fastmath
+ITS_CPU = "the CPU that made it"  # torch float32 (SB3): kernels chosen per CPU
+ALL_SCHEMES = ("none", "pbrs", "ahead", "back")
+LEARNING_RATES = ("lr_actor", "lr_critic", "lr")
+
+
+def no_checks(cfg) -> None:
+    """A learner without rules of its own beyond its schema's types."""
+
+
+@dataclass(frozen=True)
+class AlgoSpec:
+    """A learner's contract. Required: ``name``, ``schema``, ``trainer``, its spaces and schemes.
+
+    - ``schema``: the dataclass of its ``algo`` keys (defaults = the YAML's); ``schema_name`` its
+      ConfigStore entry under ``algo/`` (learners of one family may share one);
+    - ``trainer``: ``"module:function"``, ``function(run, on_progress) -> RunResult`` (a
+      ``pba_bench.trainers.run.Run``); ``batch_trainer``: ``function(runs, on_progress) -> [RunResult]``
+      for learners that train packed runs in lockstep (None: one after another);
+    - ``observations`` / ``actions``: the gymnasium space kinds it trains on;
+    - ``schemes``: the shaping schemes it implements (any other is one line before any work);
+    - ``numerics_version``: bumped when the same config and seed would give other numbers;
+    - ``reproducible_on``: ``EVERY_CPU`` or ``ITS_CPU``, what ``pba-bench-rerun`` promises;
+    - ``validate(cfg)``: ``ConfigError`` for its own keys and combinations (after the schema, the
+      env and the spaces are checked);
+    - ``batchable_keys``: result keys (dotted) in which members of one lockstep batch may differ;
+    - ``tunable_keys``: the keys the suite's tuning may vary (``pba_bench.report.suite``);
+    - ``tasks``: the tasks it serves besides ``exact`` (an env analysis that trains nothing);
+    - ``lookback_starts``: the ``scheme.lookback_start`` values it implements;
+    - ``terminal_potential_tasks``: the tasks in which ``scheme.terminal_potential`` may be non-zero;
+    - ``greedy``: ``"module:function"``, ``function(run, result) -> (act, for_env)``: the
+      deterministic policy of a run's final parameters (``act``: obs batch -> actions; ``for_env``:
+      one action -> what ``env.step`` takes), as its evaluation episodes play it; None where the
+      result keeps no parameters (SB3, a user's learner);
+    - ``fingerprint(cfg) -> str | None``: what identifies the learner's code beyond its numerics
+      version (a user's module's SHA-256), recorded in the run record and compared on resume.
+    """
+
+    name: str
+    schema: type
+    trainer: str
+    observations: tuple[str, ...]
+    actions: tuple[str, ...]
+    schemes: tuple[str, ...]
+    numerics_version: int = 1
+    reproducible_on: str = EVERY_CPU
+    schema_name: str = ""
+    validate: Callable[[Any], None] = no_checks
+    batch_trainer: str | None = None
+    batchable_keys: tuple[str, ...] = ("seed",)
+    tunable_keys: tuple[str, ...] = ()
+    tasks: tuple[str, ...] = ("train",)
+    lookback_starts: tuple[str, ...] = ("zero",)
+    terminal_potential_tasks: tuple[str, ...] = ()
+    greedy: str | None = None
+    fingerprint: Callable[[Any], str | None] | None = None
+
+    @property
+    def lockstep(self) -> bool:
+        """Packed runs of this learner train together in one call (``batch_trainer``)."""
+        return self.batch_trainer is not None
+
+    def train(self, run, on_progress: Callable[[int], None] | None = None):
+        """Train one ``Run``; its ``RunResult``."""
+        return load(self.trainer)(run, on_progress)
+
+    def train_batch(self, runs: list, on_progress: Callable[[int], None] | None = None) -> list:
+        """Train packed ``Run``s in lockstep (``batch_trainer``); one ``RunResult`` each."""
+        return load(self.batch_trainer)(runs, on_progress)
+
+    def greedy_policy(self, run, result) -> tuple[Callable, Callable] | None:
+        """(act, for_env): the deterministic policy of a finished run's parameters (``greedy``), or None."""
+        return load(self.greedy)(run, result) if self.greedy else None
+
+
+def load(path: str) -> Callable:
+    """The function ``module:function`` names (imported on first use)."""
+    module, _, name = path.partition(":")
+    return getattr(importlib.import_module(module), name)
+
+
+def _validate_ac_tabular(cfg) -> None:
+    require(cfg.algo.actor_update in config.ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
+            f"one of {list(config.ACTOR_UPDATES)}")
+
+
+def _validate_soft_q(cfg) -> None:
+    require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
+            "< 1 for soft_q (with gamma = 1 the entropy bonus can make soft values grow without bound: on "
+            "the gridworld alpha*ln 5 per step outweighs the -0.05 step cost)")
+    require(finite(cfg.algo.alpha) and cfg.algo.alpha > 0, "algo.alpha", cfg.algo.alpha, "a finite temperature > 0")
+    require(cfg.algo.lr <= 1.0, "algo.lr", cfg.algo.lr, "a learning rate in (0, 1]")
+    require(cfg.algo.q_init in ("zero", "potential"), "algo.q_init", cfg.algo.q_init, "zero or potential")
+    load("pba_bench.trainers.soft_q:check_q_init")(cfg)
+
+
+def _validate_ac_nn(cfg) -> None:
+    require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
+            list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
+    require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
+
+
+SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
+
+
+def _validate_sb3(cfg) -> None:
+    algo = cfg.algo.name
+    require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
+            "it needs Stable-Baselines3: pip install -e \".[sb3]\"")
+    import stable_baselines3
+
+    cls = getattr(stable_baselines3, SB3_CLASSES[algo])
+    require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
+            f"one of {', '.join(sorted(cls.policy_aliases))}")
+    hyper = config.data(cfg.algo.hyperparams)
+    reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
+    if reserved:
+        require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
+                "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
+    try:
+        inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
+    except TypeError as exc:
+        raise ConfigError(f"algo.hyperparams={hyper} is not allowed: {cls.__name__} says {exc}") from None
+
+
+ANY = ("Box", "Discrete")
+FINITE = ("Discrete",)
+EVERY_SPACE = ("any",)  # a learner that reads the spaces itself (algo=external)
+
+
+def fits(space, kinds: tuple[str, ...]) -> bool:
+    """Whether a gymnasium space is of one of ``kinds`` (``EVERY_SPACE``: any space)."""
+    return kinds == EVERY_SPACE or type(space).__name__ in kinds
+
+
+def _external(name: str) -> Callable:
+    """A function of ``pba_bench.trainers.external``, imported when first called (it imports gymnasium)."""
+    return lambda cfg: load(f"pba_bench.trainers.external:{name}")(cfg)
+# Keys in which lockstep members may differ: each agent has its own seed, scheme, potential and rates.
+AC_NN_BATCHABLE = ("seed", "scheme.name", "scheme.potential", "scheme.state_potential", "scheme.action_potential",
+                   "scheme.potential_kwargs.*", "algo.lr_actor", "algo.lr_critic")
+_SB3 = dict(schema=config.Sb3Config, schema_name="sb3_schema", trainer="pba_bench.trainers.sb3:train_run",
+            observations=ANY, actions=ANY, schemes=("none", "pbrs", "back"), reproducible_on=ITS_CPU,
+            validate=_validate_sb3)
+
+ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
+    AlgoSpec("ac_tabular", config.AcTabularConfig, "pba_bench.trainers.ac_tabular:train_run", FINITE, FINITE,
+             ALL_SCHEMES, validate=_validate_ac_tabular, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
+             lookback_starts=("zero", "start_up"), terminal_potential_tasks=("train",),
+             greedy="pba_bench.trainers.ac_tabular:greedy"),
+    AlgoSpec("soft_q", config.SoftQConfig, "pba_bench.trainers.soft_q:train_run", FINITE, FINITE, ("none", "pbrs"),
+             validate=_validate_soft_q, tunable_keys=("algo.lr", "algo.alpha"),
+             tasks=("train", "soft_q_equivalence"), terminal_potential_tasks=("soft_q_equivalence",),
+             greedy="pba_bench.trainers.soft_q:greedy"),
+    AlgoSpec("ac_nn", config.AcNNConfig, "pba_bench.trainers.ac_nn:train_run", ANY, ANY, ALL_SCHEMES,
+             numerics_version=2, validate=_validate_ac_nn, batch_trainer="pba_bench.trainers.ac_nn:train_batch_runs",
+             batchable_keys=AC_NN_BATCHABLE, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
+             greedy="pba_bench.trainers.ac_nn:greedy"),
+    AlgoSpec("sb3_a2c", **_SB3),
+    AlgoSpec("sb3_ppo", **_SB3),
+    # A user's own training function (docs/trainers.md#your-own-learner); its numbers are its own,
+    # so a rerun promises what one on the CPU that made it can (a user's torch, say, may differ by CPU).
+    AlgoSpec("external", config.ExternalConfig, "pba_bench.trainers.external:train_run", EVERY_SPACE, EVERY_SPACE,
+             ALL_SCHEMES, reproducible_on=ITS_CPU, validate=_external("validate"),
+             fingerprint=_external("fingerprint")),
+)}
+
+
+def spec(name: str) -> AlgoSpec:
+    """The spec of ``algo=<name>``; ``ConfigError`` naming the allowed names otherwise."""
+    try:
+        return ALGOS[name]
+    except KeyError:
+        raise ConfigError(f"algo={name} is not a known algo; allowed: {', '.join(ALGOS)}") from None
+
+
+def register_schemas() -> None:
+    """Store every learner's schema in Hydra's ConfigStore as ``algo/<schema_name>``."""
+    from hydra.core.config_store import ConfigStore
+
+    for algo in ALGOS.values():
+        ConfigStore.instance().store(group="algo", name=algo.schema_name or f"{algo.name}_schema", node=algo.schema)
+
+
+def validate(cfg) -> None:
+    """The algo's part of a run's validation (after the schema, the env and the spaces): the
+    rules every learner shares, then its own (``AlgoSpec.validate``)."""
+    algo = spec(cfg.algo.name)
+    require(cfg.scheme.name in algo.schemes, "scheme", cfg.scheme.name, f"algo={algo.name} supports {list(algo.schemes)}")
+    require(cfg.task in (*algo.tasks, "exact"), "algo", algo.name,
+            " or ".join(n for n, s in ALGOS.items() if cfg.task in s.tasks) + f" for experiment={cfg.task}")
+    require(0.0 < cfg.algo.gamma <= 1.0, "algo.gamma", cfg.algo.gamma, "0 < gamma <= 1")
+    for key in LEARNING_RATES:
+        if key in cfg.algo:
+            require(finite(cfg.algo[key]) and cfg.algo[key] > 0, f"algo.{key}", cfg.algo[key], "a finite learning rate > 0")
+    takers = [f"algo={n}" if task == "train" else f"experiment={task}"
+              for n, s in ALGOS.items() for task in s.terminal_potential_tasks]
+    require(cfg.scheme.terminal_potential == 0.0 or cfg.task in algo.terminal_potential_tasks,
+            "scheme.terminal_potential", cfg.scheme.terminal_potential,
+            f"0 (a non-zero terminal potential is only for {' and '.join(takers)})")
+    starters = [n for n, s in ALGOS.items() if "start_up" in s.lookback_starts]
+    require(cfg.scheme.lookback_start in algo.lookback_starts, "scheme.lookback_start", cfg.scheme.lookback_start,
+            f"zero unless algo={' or '.join(starters)} (start_up is the gridworld's phi(start, up))")
+    algo.validate(cfg)
