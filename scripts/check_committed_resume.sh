@@ -2,7 +2,8 @@
 # Resume every committed sweep under outputs/ on a copy, with the command that made it: each must
 # print "N of N runs already complete, skipped; launching 0" (a copy, because a resume rewrites the
 # sweep's multirun.yaml and report). Run after a change to configs, records or numerics.
-#   bash scripts/check_committed_resume.sh      (about 10 minutes: 33 sweeps, 10,370 runs composed and checked)
+#   bash scripts/check_committed_resume.sh      (18 min, measured: 33 sweeps, 10,370 runs composed and checked;
+#   the packed studies are unpacked on their copies first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 WORK=$(mktemp -d)

@@ -107,7 +107,11 @@ def test_a_lockstep_batch_equals_each_member_alone(name, tmp_path):
 
 @pytest.mark.parametrize("name", [n for n in NAMES if algos.spec(n).greedy])
 def test_the_greedy_policy_of_the_final_parameters_is_what_the_last_evaluation_played(name):
-    cfg = _cfg(name, "eval_every=3", "eval_episodes=4")
+    # long enough that the policy matters: the gridworld learners reach the goal after 300 episodes,
+    # CartPole's pole falls when it does (a policy read from the wrong parameters plays otherwise)
+    episodes, steps = (300, 500) if algos.spec(name).observations == algos.FINITE else (3, 200)
+    cfg = compose([*_env_of(name), *algo_overrides(name), f"scheme={algos.spec(name).schemes[-1]}",
+                   f"episodes={episodes}", f"env.max_episode_steps={steps}", f"eval_every={episodes}", "eval_episodes=4"])
     run = build.make_run(cfg)
     result = run.algo_spec.train(run)
     act, for_env = run.algo_spec.greedy_policy(run, result)

@@ -140,6 +140,7 @@ def test_no_runs():
         report(["/nonexistent/folder"], "/tmp/unused-report")
 
 
+@pytest.mark.slow  # end to end through subprocesses (pytest -m slow; .ci/run runs it)
 def test_report_cli_on_bad_input_is_clear(tmp_path):
     cmd = [sys.executable, "-m", "pba_bench.report.cli"]
     empty = subprocess.run([*cmd, str(tmp_path)], capture_output=True, text=True)

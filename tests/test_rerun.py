@@ -4,7 +4,10 @@ import gzip
 import subprocess
 import sys
 
+import pytest
 
+
+@pytest.mark.slow  # end to end through subprocesses (pytest -m slow; .ci/run runs it)
 def test_rerun_matches_and_detects_a_changed_curve(tmp_path):
     subprocess.run([sys.executable, "-m", "pba_bench.cli", "episodes=15", "hydra.run.dir=run"], cwd=tmp_path,
                    check=True, capture_output=True)
@@ -21,6 +24,7 @@ def test_rerun_matches_and_detects_a_changed_curve(tmp_path):
     assert bad.returncode == 1 and "DIFFERS" in bad.stdout
 
 
+@pytest.mark.slow  # end to end through subprocesses (pytest -m slow; .ci/run runs it)
 def test_configs_recorded_before_configurable_potentials_still_rerun_and_resume(tmp_path):
     from omegaconf import OmegaConf
 
@@ -54,8 +58,6 @@ def _with_recorded_cpu(config_yaml, cpu):
 
 
 def test_an_sb3_run_is_compared_bit_for_bit_on_its_own_cpu_and_checked_for_its_shape_elsewhere(tmp_path):
-    import pytest
-
     pytest.importorskip("stable_baselines3")
     from composing import compose
 

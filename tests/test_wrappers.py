@@ -65,6 +65,7 @@ def test_gridworld_wrapper_reward_equals_the_trainers_shaped_reward(scheme, alia
     assert [i["env_reward"] for i in infos] == [s["reward"] for s in steps]
 
 
+@pytest.mark.slow  # four 999-step episodes of the plain torch loop; the gridworld's twin above is quick
 @pytest.mark.parametrize("scheme", ["pbrs", "back"])
 def test_mountain_car_wrapper_reward_equals_the_trainers_shaped_reward(scheme):
     from pba_bench.trainers import ac_nn
