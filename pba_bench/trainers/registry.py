@@ -161,6 +161,8 @@ def fits(space, kinds: tuple[str, ...]) -> bool:
 def _external(name: str) -> Callable:
     """A function of ``pba_bench.trainers.external``, imported when first called (it imports gymnasium)."""
     return lambda cfg: load(f"pba_bench.trainers.external:{name}")(cfg)
+
+
 # Keys in which lockstep members may differ: each agent has its own seed, scheme, potential and rates.
 AC_NN_BATCHABLE = ("seed", "scheme.name", "scheme.potential", "scheme.state_potential", "scheme.action_potential",
                    "scheme.potential_kwargs.*", "algo.lr_actor", "algo.lr_critic")
