@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from composing import compose
-from pba_bench import build, exact, potentials, runner, shaping
+from pba_bench import build, exact, potentials, shaping
 from pba_bench import paper_potentials as pp
 from pba_bench.config import AcTabularConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig

@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from composing import ALGO_NEEDS, algo_overrides, compose
 
-from pba_bench import build, config, exact, files, potentials, runner
+from pba_bench import build, exact, files, potentials, runner
 from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
 from pba_bench.envs import gym_env, registry, tabular
 from pba_bench.envs.gym_env import GymConfig

@@ -5,7 +5,7 @@ from dataclasses import replace
 import numpy as np
 import pytest
 
-from pba_bench import exact, shaping
+from pba_bench import exact
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.errors import SingularPolicyError
 

@@ -6,7 +6,6 @@ import json
 import re
 import subprocess
 import sys
-import textwrap
 
 import numpy as np
 import pandas as pd
@@ -103,11 +102,12 @@ def test_bad_input_is_one_line_before_any_work(tmp_path, monkeypatch, overrides,
 
 
 def test_look_ahead_goes_to_a_learner_that_declares_a_potential_with_the_unshaped_env(tmp_path, monkeypatch):
-    train = _learner(tmp_path, monkeypatch, extra_sig=", potential=None")
-    (tmp_path / "probe.py").write_text("CALLS = []\n")
+    train = _learner(tmp_path, monkeypatch, extra_sig=", potential=None",
+                     ret="[{**o, 'phi_at_reset': potential(env.reset(seed=0)[0], {}, 0)} for o in out]")
     summary = _run(tmp_path, train, "scheme=ahead")
     curve = pd.read_csv(tmp_path / "run" / files.CURVE)
     assert summary["status"] == "ok" and (curve["shaped_return"] == curve["env_return"]).all()  # no wrapper
+    assert curve["phi_at_reset"].notna().all()  # the learner was handed the potential and could call it
     run = build.make_run(compose([*CARTPOLE, train, "scheme=ahead", "episodes=1"]))
     assert run.scheme.potential.kind == "action"  # what the learner is handed as potential=
 

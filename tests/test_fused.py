@@ -14,7 +14,6 @@ import pytest
 import torch
 
 from pba_bench import shaping
-from pba_bench.config import AcNNConfig
 from pba_bench.trainers import ac_nn, fused
 from pba_bench.trainers.spaces import ActionHead
 
