@@ -200,9 +200,10 @@ def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
     algos.validate(cfg)
     require(cfg.task != "exact" or env_spec.exact_analysis is not None, "env", env.name,
             f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment=exact")
-    require(cfg.task != "soft_q_equivalence" or (env_spec.tabular_model and env_spec.tabular_model(env)), "env",
-            registry.describe(env), "an env with a compiled tabular model (the gridworld, FrozenLake, CliffWalking, "
-            "Taxi) for experiment=soft_q_equivalence")
+    for task in ("soft_q_equivalence", "wiewiora_equivalence"):
+        require(cfg.task != task or (env_spec.tabular_model and env_spec.tabular_model(env)), "env",
+                registry.describe(env), "an env with a compiled tabular model (the gridworld, FrozenLake, CliffWalking, "
+                f"Taxi, an env with an outcome_model) for experiment={task}")
     env, scheme, algo = to_objects(cfg)
     require(cfg.scheme.lookback_start == "zero" or env_spec.first_advice_action is not None, "scheme.lookback_start",
             cfg.scheme.lookback_start, f"zero for {registry.describe(env)} (start_up is the gridworld's phi(start, up))")

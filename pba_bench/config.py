@@ -38,6 +38,13 @@ class SchemeConfig:
     state_potential: str | None = "${env.state_potential}"
     action_potential: str | None = "${env.action_potential}"
     lookback_start: str = "zero"  # phi(s_-1, a_-1) at a first step: zero | start_up (ac_tabular on the gridworld)
+    # Advice from an arbitrary reward (scheme=dpba | pies, algo=q_learning | sarsa): R'(obs, action,
+    # next_obs) -> float as pkg.module:function, the rate of the learned potential Phi, what DPBA acts
+    # on (q: eq. 17 uncorrected; q_plus_phi: corrected) and PIES's episodes for xi to decay 1 -> 0.
+    advice_reward: str | None = None
+    advice_lr: float = 0.1
+    acts_on: str = "q"
+    xi_episodes: int = 100
 
 
 @dataclass
@@ -56,6 +63,20 @@ class SoftQConfig:
     gamma: float = 0.99  # < 1: with gamma = 1 the entropy bonus makes soft values unbounded
     lr: float = 0.1  # lambda in eq. 11
     q_init: str = "zero"  # zero | potential (Q0 + phi(s), Prop. 2)
+
+
+@dataclass
+class TdControlConfig:
+    """Tabular Q-learning and SARSA (``algo=q_learning`` / ``algo=sarsa``; trainers/td_control.py)."""
+
+    name: str = "q_learning"  # q_learning | sarsa
+    lr: float = 0.1  # alpha
+    gamma: float = 0.99
+    exploration: str = "epsilon_greedy"  # epsilon_greedy | boltzmann
+    epsilon: float = 0.1  # epsilon of the first episode
+    epsilon_final: float = 0.0  # epsilon of episode k of E: epsilon + (epsilon_final - epsilon) * k / E
+    temperature: float = 1.0  # boltzmann: pi(a|o) proportional to exp(value / temperature)
+    q_init: str = "zero"  # zero | potential (Q0 = Phi(s)) | action_potential (Q0 = phi(s, a))
 
 
 @dataclass
@@ -83,9 +104,12 @@ class ExternalConfig:
     gamma: float = 0.99  # the shaping wrappers' discount, handed to the learner too
     hyperparams: dict[str, Any] = field(default_factory=dict)  # the learner's keyword arguments
 
-TASKS = ("train", "soft_q_equivalence", "exact")
+TASKS = ("train", "soft_q_equivalence", "wiewiora_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
 ACTOR_UPDATES = ("softmax", "taken_action")
+ACTS_ON = ("q", "q_plus_phi")  # scheme.acts_on: DPBA uncorrected | corrected
+EXPLORATIONS = ("epsilon_greedy", "boltzmann")  # algo.exploration of q_learning and sarsa
+Q_INITS = ("zero", "potential", "action_potential")  # their algo.q_init
 LOOKBACK_STARTS = ("zero", "start_up")
 # One seed range for every trainer: numpy's legacy seeding, which Stable-Baselines3 uses, takes 32
 # bits (default_rng, torch.manual_seed and gymnasium take more, none takes a negative seed).
@@ -101,7 +125,7 @@ class Config:
     episodes: int = MISSING
     name: str = "default"
     progress: bool = True
-    task: str = "train"  # train | soft_q_equivalence | exact (set by conf/experiment/*)
+    task: str = "train"  # train | soft_q_equivalence | wiewiora_equivalence | exact (set by conf/experiment/*)
     resume: bool = True  # a sweep skips runs that are already complete
     batch_size: int = 40  # a sweep packs up to this many compatible runs into one job
     batch_spec: str | None = None  # set by the sweeper on a packed job: the file listing its runs
@@ -178,6 +202,10 @@ def validate(cfg: DictConfig) -> None:
     require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
     require(finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")
+    require(cfg.scheme.acts_on in ACTS_ON, "scheme.acts_on", cfg.scheme.acts_on, f"one of {list(ACTS_ON)}")
+    require(finite(cfg.scheme.advice_lr) and cfg.scheme.advice_lr > 0, "scheme.advice_lr", cfg.scheme.advice_lr,
+            "a finite learning rate > 0")
+    require(cfg.scheme.xi_episodes >= 1, "scheme.xi_episodes", cfg.scheme.xi_episodes, "an integer >= 1")
     require(cfg.scheme.lookback_start in LOOKBACK_STARTS, "scheme.lookback_start", cfg.scheme.lookback_start,
              f"one of {list(LOOKBACK_STARTS)}")
 

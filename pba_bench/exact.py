@@ -120,6 +120,21 @@ def optimal_return(P: np.ndarray, R: np.ndarray, start: int, terminal: tuple[int
     return float(V[start])
 
 
+def optimal_q(model, gamma: float, tol: float = 1e-13, max_iter: int = 1_000_000) -> np.ndarray:
+    """Q*[s, a] of the fully observed MDP by value iteration (gamma < 1; terminal states 0)."""
+    if not 0.0 < gamma < 1.0:
+        raise ValueError(f"optimal_q needs 0 < gamma < 1, got {gamma}")
+    live = _live(model)
+    V = np.zeros(model.P.shape[0])
+    for _ in range(max_iter):
+        Q = model.R + gamma * model.P @ V
+        new = np.where(live, Q.max(axis=1), 0.0)
+        if np.max(np.abs(new - V)) < tol:
+            break
+        V = new
+    return model.R + gamma * model.P @ V
+
+
 def optimal_return_within(P: np.ndarray, R: np.ndarray, start: int, terminal: tuple[int, ...], horizon: int,
                           gamma: float = 1.0) -> float:
     """J* when an episode is cut after ``horizon`` steps: backward induction over the steps left
@@ -215,6 +230,42 @@ def lookback_critic(model, pi_obs: np.ndarray, phi_sa: np.ndarray, gamma: float)
     V = evaluate(model, pi_obs, gamma, reward=reward).V
     V[~live] = 0.0
     return V, f
+
+
+@dataclass(frozen=True)
+class LookbackFixedPoint:
+    """SARSA's tabular fixed point under look-back advice and a fixed behaviour policy (docs/theory.md).
+
+    ``Q``: the fixed point; ``Q_pi``: the unshaped action values of the policy; ``f[s]`` =
+    E[phi(s_-1, a_-1) | s_t = s] over the on-policy visits (0 at a first step); ``guess``:
+    Q_pi - f/gamma, what a trajectory's telescoping suggests; ``spread[s]``: max_a - min_a of
+    Q - Q_pi in s (0 everywhere iff Q is Q_pi shifted by a function of s alone).
+    """
+
+    Q: np.ndarray
+    Q_pi: np.ndarray
+    f: np.ndarray
+    guess: np.ndarray
+    spread: np.ndarray
+
+
+def lookback_q_fixed_point(model, pi_obs: np.ndarray, phi_sa: np.ndarray, gamma: float) -> LookbackFixedPoint:
+    """The point where SARSA's expected update under look-back PBA vanishes for every pair the policy
+    visits: Q(s,a) = R(s,a) + phi(s,a) - f(s)/gamma + gamma E[Q(s',a') | s,a], a' ~ pi.
+
+    The reward at t, phi(s_t,a_t) - phi(s_-1,a_-1)/gamma, depends on the pair before (s_t, a_t); with a
+    memoryless policy a_t depends on the past only through s_t, so the predecessor's expected
+    potential given (s_t, a_t) is f(s_t) whatever a_t. The solve is on-policy with full support assumed
+    (visits > 0 where compared); phi of terminal states is 0.
+    """
+    ev = evaluate(model, pi_obs, gamma)
+    phi = phi_sa.copy()
+    phi[list(model.terminal)] = 0.0
+    _, f = lookback_critic(model, pi_obs, phi, gamma)
+    Q = evaluate(model, pi_obs, gamma, reward=model.R + phi - f[:, None] / gamma).Q
+    gap = Q - ev.Q
+    return LookbackFixedPoint(Q=Q, Q_pi=ev.Q, f=f, guess=ev.Q - f[:, None] / gamma,
+                              spread=gap.max(axis=1) - gap.min(axis=1))
 
 
 def expected_actor_update(model, theta: np.ndarray, scheme: str, phi_s: np.ndarray, phi_sa: np.ndarray,

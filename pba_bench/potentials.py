@@ -26,7 +26,9 @@ from pba_bench.errors import ConfigError, PotentialError
 
 STATE_SCHEMES = ("pbrs",)
 ACTION_SCHEMES = ("ahead", "back")
+ADVICE_SCHEMES = ("dpba", "pies")  # a potential learned from scheme.advice_reward (trainers/td_control.py)
 SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)"}  # how each kind is called
+ADVICE_SIGNATURE = "(obs, action, next_obs)"
 
 
 def vectorized(fn: Callable) -> Callable:
@@ -156,12 +158,51 @@ def _needs(scheme: str) -> str:
 def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict | None = None) -> Potential | None:
     """The potential a scheme uses (``path`` or the paper's), or None for ``none``; ``ConfigError``
     for a scheme name no code implements (never a silent run without a potential)."""
-    if scheme == "none":
+    if scheme == "none" or scheme in ADVICE_SCHEMES:
         return None
     if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
         raise ConfigError(f"scheme={scheme} is not a known scheme; allowed: none, "
-                          f"{', '.join(STATE_SCHEMES + ACTION_SCHEMES)}")
+                          f"{', '.join(STATE_SCHEMES + ACTION_SCHEMES + ADVICE_SCHEMES)}")
     return resolve(path or default_path(env_name, scheme), kind_of(scheme), kwargs)
+
+
+@dataclass(frozen=True)
+class AdviceReward:
+    """A resolved advice reward R'(obs, action, next_obs) -> float (``scheme.advice_reward``), the
+    arbitrary reward DPBA and PIES turn into a learned potential."""
+
+    path: str
+    fn: Callable
+
+    def __call__(self, obs, action, next_obs) -> float:
+        """R'(obs, action, next_obs) as a float; ``PotentialError`` unless a finite scalar."""
+        try:
+            value = self.fn(obs, action, next_obs)
+        except Exception as exc:
+            raise PotentialError(f"scheme.advice_reward={self.path} raised {type(exc).__name__}: {exc} when called "
+                                 f"as {ADVICE_SIGNATURE} with obs={obs!r}, action={action!r}, "
+                                 f"next_obs={next_obs!r}") from exc
+        try:
+            number = float(value)
+        except (TypeError, ValueError):
+            number = math.nan
+        if np.ndim(value) != 0 or not math.isfinite(number):
+            raise PotentialError(f"scheme.advice_reward={self.path} returned {value!r} at obs={obs!r}, "
+                                 f"action={action!r}, next_obs={next_obs!r}: it must return one finite float")
+        return number
+
+
+def resolve_advice(path: str) -> AdviceReward:
+    """Import ``scheme.advice_reward`` and check it can be called as (obs, action, next_obs)."""
+    fn = import_function(path, "scheme.advice_reward")
+    try:
+        inspect.signature(fn).bind(None, None, None)
+    except TypeError as exc:
+        raise ConfigError(f"scheme.advice_reward={path} has signature {inspect.signature(fn)}, which cannot be "
+                          f"called as {ADVICE_SIGNATURE} ({exc}); an advice reward takes {ADVICE_SIGNATURE}") from None
+    except ValueError:  # builtins without a signature: trust them
+        pass
+    return AdviceReward(path, fn)
 
 
 @dataclass(frozen=True)
@@ -171,12 +212,38 @@ class Scheme:
     ``lookback_start``: phi(s_-1, a_-1) at an episode's first step, "zero" or "start_up" (the
     gridworld's phi(start, up), the authors' code); ``terminal_potential``: phi of terminal states
     for PBRS (0 by convention). Both are read by the tabular actor-critic only.
+    ``state_path`` / ``action_path`` (with ``kwargs``): the state and action potentials a Q-table may
+    start from (``algo.q_init``). ``advice`` ... ``xi_episodes``: DPBA's and PIES's keys
+    (``advice``: the resolved ``scheme.advice_reward``).
     """
 
     name: str
     potential: Potential | None = None
     lookback_start: str = "zero"
     terminal_potential: float = 0.0
+    state_path: str | None = None
+    action_path: str | None = None
+    kwargs: tuple[tuple[str, Any], ...] = ()
+    advice: AdviceReward | None = None
+    advice_lr: float = 0.1
+    acts_on: str = "q"
+    xi_episodes: int = 100
+
+    @property
+    def learned(self) -> bool:
+        """Whether the scheme learns its potential from an advice reward (DPBA, PIES)."""
+        return self.name in ADVICE_SCHEMES
+
+    def init_potential(self, kind: str) -> Potential:
+        """The state ("state") or action ("action") potential a Q-table starts from
+        (``scheme.state_potential`` / ``scheme.action_potential``); ``ConfigError`` if it has none."""
+        path = self.state_path if kind == "state" else self.action_path
+        key = f"scheme.{kind}_potential"
+        if not path:
+            init = "potential" if kind == "state" else "action_potential"
+            raise ConfigError(f"{key}=None is not allowed: algo.q_init={init} needs {'a state' if kind == 'state' else 'an action'} "
+                              f"potential {SIGNATURES[kind]} -> float; set {key}=pkg.module:function")
+        return resolve(path, kind, dict(self.kwargs), key=key)
 
 
 def from_config(scheme_cfg, env_name: str) -> Scheme:
@@ -186,15 +253,22 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
     imported or called as its kind requires.
     """
     name, path = scheme_cfg.name, scheme_cfg.get("potential")
-    if name != "none" and not path:
+    if name in ADVICE_SCHEMES and not scheme_cfg.get("advice_reward"):
+        raise ConfigError(f"scheme.advice_reward=None is not allowed: scheme={name} needs an advice reward "
+                          f"{ADVICE_SIGNATURE} -> float; set scheme.advice_reward=pkg.module:function")
+    if name not in ("none", *ADVICE_SCHEMES) and not path:
         kind = kind_of(name)
         raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: {_needs(name)} {SIGNATURES[kind]} -> float "
                           f"and env={env_name} has none built in; set "
                           f"scheme.{kind}_potential=pkg.module:function (or scheme.potential= for this scheme alone)")
     kwargs = scheme_cfg.get("potential_kwargs")
     kwargs = OmegaConf.to_container(kwargs, resolve=True) if isinstance(kwargs, DictConfig) else dict(kwargs or {})
+    advice = resolve_advice(scheme_cfg.advice_reward) if name in ADVICE_SCHEMES else None
     return Scheme(name, for_scheme(name, env_name, path, kwargs), str(scheme_cfg.get("lookback_start", "zero")),
-                  float(scheme_cfg.get("terminal_potential", 0.0)))
+                  float(scheme_cfg.get("terminal_potential", 0.0)), scheme_cfg.get("state_potential"),
+                  scheme_cfg.get("action_potential"), tuple(sorted(kwargs.items())), advice,
+                  float(scheme_cfg.get("advice_lr", 0.1)), str(scheme_cfg.get("acts_on", "q")),
+                  int(scheme_cfg.get("xi_episodes", 100)))
 
 
 def as_scheme(scheme: Scheme | str, env) -> Scheme:
@@ -202,10 +276,11 @@ def as_scheme(scheme: Scheme | str, env) -> Scheme:
     (``env.state_potential`` / ``env.action_potential``; handy in tests). ``ConfigError`` if it has none."""
     if isinstance(scheme, Scheme):
         return scheme
+    paths = dict(state_path=getattr(env, "state_potential", None), action_path=getattr(env, "action_potential", None))
     if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
-        return Scheme(scheme)
+        return Scheme(scheme, **paths)
     kind = kind_of(scheme)
     path = getattr(env, f"{kind}_potential", None)
     if not path:
         raise ConfigError(f"{_needs(scheme)} and env={env.name} has none built in: pass a potentials.Scheme")
-    return Scheme(scheme, resolve(path, kind, key=f"env.{kind}_potential"))
+    return Scheme(scheme, resolve(path, kind, key=f"env.{kind}_potential"), **paths)

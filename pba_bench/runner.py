@@ -68,6 +68,11 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
 
         summary = {"task": run.task, **soft_q.equivalence(run.env, run.algo, run.seed, run.episodes,
                                                           run.scheme.terminal_potential, run.scheme)}
+    elif run.task == "wiewiora_equivalence":
+        from pba_bench.trainers import td_equivalence
+
+        summary = {"task": run.task, "algo": run.algo.name, "exploration": run.algo.exploration,
+                   **td_equivalence.equivalence(run)}
     else:
         summary = {"task": run.task, **run.env_spec.exact_analysis(run.env)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
@@ -129,6 +134,10 @@ def one_line(summary: dict, env_name: str | None = None) -> str:
         return (f"max |dQ - dQ'| = {summary['max_abs_delta_q_gap']:.3g} over {summary['steps_compared']} updates "
                 f"({summary['terminal_transitions']} terminal), max |Q' - Q - phi| = "
                 f"{summary['max_abs_q_gap_final']:.3g}, actions agree: {summary['actions_agree']}")
+    if task == "wiewiora_equivalence":
+        return "\n".join(f"{name}: max |dQ - dQ'| = {p['max_abs_delta_q_gap']:.3g} over {p['steps_compared']} updates "
+                         f"({p['terminal_transitions']} terminal), max |Q' - Q - phi| = {p['max_abs_q_gap_final']:.3g}, "
+                         f"actions agree: {p['actions_agree']}" for name, p in summary.items() if name in ("pbrs", "ahead"))
     if task == "exact":
         probs = ", ".join(f"{a} {p:.4f}" for a, p in summary["policy_at_aliased_observation"].items())
         return (f"p_jump={summary['p_jump']} alias={summary['alias']}\n"

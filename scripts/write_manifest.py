@@ -54,8 +54,8 @@ def main() -> None:
             versions.append(f"  {name}: not installed")
     curves = []
     # Curves kept by an earlier run of this script (a resumed reproduction) are listed again.
-    packed = {gz.with_name("curve.csv"): gz for gz in out.rglob("curve.csv.gz")}
-    for curve, gz in sorted(packed.items()):
+    gzipped = {gz.with_name("curve.csv"): gz for gz in out.rglob("curve.csv.gz")}
+    for curve, gz in sorted(gzipped.items()):
         if not curve.exists():
             digest = hashlib.sha256(gzip.decompress(gz.read_bytes())).hexdigest()
             curves.append((curve.relative_to(out), f"  {curve.relative_to(out)}: {digest}"))

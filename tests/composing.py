@@ -22,3 +22,13 @@ ALGO_NEEDS = {"external": ["algo.train=pba_bench.examples.reinforce:train"]}
 def algo_overrides(name: str) -> list[str]:
     """``algo=<name>`` and the overrides that algo requires (``ALGO_NEEDS``)."""
     return [f"algo={name}", *ALGO_NEEDS.get(name, [])]
+
+
+# What a scheme needs where the env has none built in: DPBA and PIES an advice reward (one that
+# reads the action alone serves any env with Discrete actions).
+SCHEME_NEEDS = {name: ["scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"] for name in ("dpba", "pies")}
+
+
+def scheme_overrides(name: str) -> list[str]:
+    """``scheme=<name>`` and the overrides that scheme requires (``SCHEME_NEEDS``)."""
+    return [f"scheme={name}", *SCHEME_NEEDS.get(name, [])]

@@ -10,7 +10,7 @@ from pathlib import Path
 
 import numpy as np
 import pytest
-from composing import ALGO_NEEDS, algo_overrides, compose
+from composing import ALGO_NEEDS, algo_overrides, compose, scheme_overrides
 
 from pba_bench import build, config, files, potentials, runner, sweep
 from pba_bench.errors import ConfigError
@@ -31,7 +31,8 @@ def _env_of(name: str) -> list[str]:
 
 def _cfg(name: str, *extra: str):
     """A tiny run of the algo with the last scheme it serves (its richest)."""
-    return compose([*_env_of(name), *algo_overrides(name), f"scheme={algos.spec(name).schemes[-1]}", *TINY, *extra])
+    return compose([*_env_of(name), *algo_overrides(name), *scheme_overrides(algos.spec(name).schemes[-1]), *TINY,
+                    *extra])
 
 
 def _needs_sb3(name: str) -> None:
@@ -110,7 +111,7 @@ def test_the_greedy_policy_of_the_final_parameters_is_what_the_last_evaluation_p
     # long enough that the policy matters: the gridworld learners reach the goal after 300 episodes,
     # CartPole's pole falls when it does (a policy read from the wrong parameters plays otherwise)
     episodes, steps = (300, 500) if algos.spec(name).observations == algos.FINITE else (3, 200)
-    cfg = compose([*_env_of(name), *algo_overrides(name), f"scheme={algos.spec(name).schemes[-1]}",
+    cfg = compose([*_env_of(name), *algo_overrides(name), *scheme_overrides(algos.spec(name).schemes[-1]),
                    f"episodes={episodes}", f"env.max_episode_steps={steps}", f"eval_every={episodes}", "eval_episodes=4"])
     run = build.make_run(cfg)
     result = run.algo_spec.train(run)
@@ -120,6 +121,6 @@ def test_the_greedy_policy_of_the_final_parameters_is_what_the_last_evaluation_p
 
 
 def test_algos_without_a_greedy_policy_are_the_ones_whose_result_keeps_no_parameters():
-    assert {n for n, s in algos.ALGOS.items() if s.greedy is None} == {"sb3_a2c", "sb3_ppo", "external"}
+    assert {n for n, s in algos.ALGOS.items() if s.greedy is None} == {"sb3_a2c", "sb3_ppo", "sb3_dqn", "external"}
     required = {n for n, s in algos.ALGOS.items() if any(f.default == "???" for f in dataclasses.fields(s.schema))}
     assert set(ALGO_NEEDS) == required == {"external"}  # the generic tests give it the shipped example

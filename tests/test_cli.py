@@ -138,7 +138,7 @@ def test_bad_values_are_one_line_errors_of_the_checks(args, key):
 
 def test_unknown_choice_lists_valid_ones(tmp_path):
     proc = cli(tmp_path, "scheme=foo", check=False)
-    assert "allowed: ahead, back, none, pbrs" in proc.stderr
+    assert "allowed: ahead, back, dpba, none, pbrs, pies" in proc.stderr
 
 
 def test_algo_that_cannot_train_env_is_rejected():
@@ -180,7 +180,8 @@ def test_mountain_car_single_run(tmp_path):
 
 
 DEFAULT_LEARNERS = {"puddle_jump": "ac_tabular", "frozen_lake_8x8": "ac_tabular", "mountain_car": "ac_nn",
-                    "mountain_car_v0": "ac_nn", "acrobot": "ac_nn", "cartpole": "ac_nn"}
+                    "mountain_car_v0": "ac_nn", "acrobot": "ac_nn", "cartpole": "ac_nn", "advice_toy": "sarsa",
+                    "advice_grid": "sarsa"}
 
 
 @pytest.mark.parametrize("env, learner", DEFAULT_LEARNERS.items())
@@ -209,7 +210,7 @@ def test_help_names_the_tool_lists_the_groups_from_the_files_and_shows_three_exa
     assert "_schema" not in text
     groups = cli.config_groups(Path(cli.config_dir()))
     assert groups["env"] == (sorted({*DEFAULT_LEARNERS, "gym"}), "puddle_jump")
-    assert groups["scheme"] == (["ahead", "back", "none", "pbrs"], "back")
+    assert groups["scheme"] == (["ahead", "back", "dpba", "none", "pbrs", "pies"], "back")
     assert groups["hydra/launcher"][0] == ["basic", "submitit_local", "parallel", "slurm"]
     for group, (choices, _) in groups.items():
         assert f"  {group} " in text and all(c in text for c in choices)

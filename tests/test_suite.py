@@ -62,8 +62,8 @@ def test_each_task_composes_with_its_potentials_and_passes_the_checks(task, sche
 # --- every suite task x every algo it supports, on a tiny budget ---------------------------------
 
 def _tasks():
-    """Every conf/env preset that is not a registered env itself: the suite's tasks (a new one is
-    picked up here by its YAML alone)."""
+    """Every conf/env preset that is not a registered env itself: the suite's tasks and the advice
+    experiments' (a new one is picked up here by its YAML alone)."""
     from pathlib import Path
 
     from pba_bench import cli
@@ -94,8 +94,9 @@ def _algos(task):
 CASES = [(task, algo) for task in _tasks() for algo in _algos(task)]
 
 
-def test_the_suite_has_its_four_tasks_and_frozen_lake_runs_the_tabular_learners():
-    assert _tasks() == ["acrobot", "cartpole", "frozen_lake_8x8", "mountain_car_v0"]
+def test_the_presets_hold_the_suites_four_tasks_and_frozen_lake_runs_the_tabular_learners():
+    # the suite's four tasks and the advice experiments' two (scripts/advice.sh)
+    assert _tasks() == ["acrobot", "advice_grid", "advice_toy", "cartpole", "frozen_lake_8x8", "mountain_car_v0"]
     assert {"ac_tabular", "soft_q"} <= set(_algos("frozen_lake_8x8"))
 
 
@@ -103,7 +104,7 @@ def test_the_suite_has_its_four_tasks_and_frozen_lake_runs_the_tabular_learners(
 def test_each_task_trains_each_algo_it_supports_with_evaluation(tmp_path, task, algo):
     from composing import compose
 
-    from composing import algo_overrides
+    from composing import algo_overrides, scheme_overrides
 
     from pba_bench import files, runner
     from pba_bench.trainers import registry as algos
@@ -114,7 +115,7 @@ def test_each_task_trains_each_algo_it_supports_with_evaluation(tmp_path, task, 
     evaluated = algo != "external"  # pba-bench cannot play a user's policy
     plan = ["eval_every=1", "eval_episodes=2"] if evaluated else []
     for scheme in (schemes[-1], "none"):  # the richest scheme it takes, and the baseline
-        summary = runner.run(compose([f"env={task}", *algo_overrides(algo), f"scheme={scheme}", "episodes=2",
+        summary = runner.run(compose([f"env={task}", *algo_overrides(algo), *scheme_overrides(scheme), "episodes=2",
                                       "env.max_episode_steps=12", *plan]), tmp_path / scheme)
         assert summary["episodes"] == 2 and summary.get("eval_points", 0) == (2 if evaluated else 0)
         assert (tmp_path / scheme / files.EVAL).is_file() == evaluated

@@ -12,3 +12,4 @@ default_episodes: 200
 converge_window: 100     # converged: the trailing-100 mean return reaches the threshold, and the mean from there on stays above it
 state_potential: null    # no built-in potentials: set scheme.state_potential / scheme.action_potential
 action_potential: null
+advice_reward: null      # R'(obs, action, next_obs) -> float: scheme=dpba | pies default to it

@@ -10,7 +10,9 @@ Convergence (``convergence``): the run converged at the first episode n at which
 over the last ``converge_window`` episodes (100: Gym's "solved" window) reaches the threshold,
 provided the mean over all episodes from that window to the end of training stays at least the
 threshold. An env without a threshold reports ``converged: null``. Toy-text envs (FrozenLake,
-CliffWalking, Taxi) get a compiled tabular model (``pba_bench.envs.tabular``).
+CliffWalking, Taxi) and envs with an ``outcome_model()`` get a compiled tabular model
+(``pba_bench.envs.tabular``). ``env.advice_reward`` is the default ``scheme.advice_reward`` of
+``scheme=dpba`` / ``pies`` (null: none built in).
 """
 
 from __future__ import annotations
@@ -43,6 +45,7 @@ class GymConfig:
     converge_window: int = 100  # Gym's "solved" window: mean return over 100 consecutive episodes
     state_potential: str | None = None  # no built-in potentials: set scheme.state_potential / action_potential
     action_potential: str | None = None
+    advice_reward: str | None = None  # R'(obs, action, next_obs) for scheme=dpba | pies (null: set scheme.advice_reward)
 
 
 def registered(env_id: str):
@@ -99,13 +102,14 @@ def _made(key: str):
     env_id, kwargs, steps = json.loads(key)
     env = gym.make(registered(env_id).id, max_episode_steps=steps, **kwargs)
     try:
-        return env.observation_space, env.action_space, tabular.toy_text_model(env)
+        return env.observation_space, env.action_space, tabular.model_of(env)
     finally:
         env.close()
 
 
 def tabular_model(env_cfg) -> tabular.OutcomeModel | None:
-    """The compiled tabular model of a toy-text id (FrozenLake, CliffWalking, Taxi), else None."""
+    """The compiled tabular model of a toy-text id (FrozenLake, CliffWalking, Taxi) or of an env with
+    its own ``outcome_model()``, else None."""
     return _made(_key(env_cfg))[2]
 
 

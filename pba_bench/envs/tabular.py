@@ -8,8 +8,9 @@ step consumes a draw at all (toy-text: always; the gridworld: only a jump from r
 the start state is drawn the same way from ``start_cum`` if ``draw_start``.
 
 ``toy_text_model`` builds the model of gymnasium's ``FrozenLakeEnv``, ``CliffWalkingEnv`` and
-``TaxiEnv`` (not with ``fickle_passenger``, whose extra draws are not in its tables); for any other
-finite env the trainers run their plain loop over ``gymnasium.make``. ``exact_model`` turns a
+``TaxiEnv`` (not with ``fickle_passenger``, whose extra draws are not in its tables); ``model_of``
+also takes a model an env offers itself (``outcome_model()``); for any other finite env the
+trainers run their plain loop over ``gymnasium.make``. ``exact_model`` turns a
 model into the arrays ``pba_bench.exact`` takes.
 """
 
@@ -60,11 +61,17 @@ def categorical(cum, n, u):
 
 
 @numba.njit(cache=True)
+def outcome(s, a, rng, cum, n_outcomes, draws):
+    """The index k of the outcome of action ``a`` in state ``s``, drawing from ``rng`` as the env does."""
+    if draws[s, a]:
+        return categorical(cum[s, a], n_outcomes[s, a], rng.random())
+    return 0
+
+
+@numba.njit(cache=True)
 def step(s, a, rng, next_state, cum, reward, terminated, n_outcomes, draws):
     """(next state, reward, terminated) of action ``a`` in state ``s``, drawing from ``rng`` as the env does."""
-    k = 0
-    if draws[s, a]:
-        k = categorical(cum[s, a], n_outcomes[s, a], rng.random())
+    k = outcome(s, a, rng, cum, n_outcomes, draws)
     return next_state[s, a, k], reward[s, a, k], terminated[s, a, k]
 
 
@@ -120,6 +127,14 @@ def toy_text_model(env) -> OutcomeModel | None:
         return None
     S, A = inner.observation_space.n, inner.action_space.n
     return from_outcomes([[inner.P[s][a] for a in range(A)] for s in range(S)], inner.initial_state_distrib)
+
+
+def model_of(env) -> OutcomeModel | None:
+    """The outcome model of a gymnasium env: its own, if its unwrapped env has an ``outcome_model()``
+    method (a user's finite env may offer one: it must replay the env's ``np_random`` draws exactly),
+    else a toy-text env's (``toy_text_model``), else None."""
+    own = getattr(env.unwrapped, "outcome_model", None)
+    return own() if callable(own) else toy_text_model(env)
 
 
 @dataclass(frozen=True)

@@ -15,3 +15,10 @@ def toward_goal(obs, action, info) -> float:
     0; 0 at the goal itself. On the slippery lake the intended move happens only 1/3 of the time,
     and it ignores the holes: advice again."""
     return 0.0 if int(obs) == 63 else float(int(action) in (1, 2))
+
+
+def toward_goal_advice(obs, action, next_obs) -> float:
+    """The advice reward R'(obs, action, next_obs) of ``scheme=dpba`` / ``pies``: ``toward_goal``'s value
+    for the action chosen, whatever the slippery lake made of it (the advice is about the choice, so
+    ``next_obs`` is not read; ``toward_goal`` reads no ``info``)."""
+    return toward_goal(obs, action, {})

@@ -26,6 +26,7 @@ from pba_bench.errors import ConfigError
 EVERY_CPU = "every x86-64 CPU with AVX2 and FMA"  # compiled/fused code in a fixed order, no BLAS, no fastmath
 ITS_CPU = "the CPU that made it"  # torch float32 (SB3): kernels chosen per CPU
 ALL_SCHEMES = ("none", "pbrs", "ahead", "back")
+ADVICE_SCHEMES = ("dpba", "pies")  # a potential learned from an advice reward (trainers/td_control.py)
 LEARNING_RATES = ("lr_actor", "lr_critic", "lr")
 
 
@@ -119,13 +120,26 @@ def _validate_soft_q(cfg) -> None:
     load("pba_bench.trainers.soft_q:check_q_init")(cfg)
 
 
+def _validate_td_control(cfg) -> None:
+    a = cfg.algo
+    require(a.lr <= 1.0, "algo.lr", a.lr, "a learning rate in (0, 1]")
+    require(a.exploration in config.EXPLORATIONS, "algo.exploration", a.exploration, f"one of {list(config.EXPLORATIONS)}")
+    for key in ("epsilon", "epsilon_final"):
+        require(finite(a[key]) and 0.0 <= a[key] <= 1.0, f"algo.{key}", a[key], "a probability in [0, 1]")
+    require(finite(a.temperature) and a.temperature > 0, "algo.temperature", a.temperature, "a finite temperature > 0")
+    require(a.q_init in config.Q_INITS, "algo.q_init", a.q_init, f"one of {list(config.Q_INITS)}")
+    load("pba_bench.trainers.td_control:check_q_init")(cfg)
+
+
 def _validate_ac_nn(cfg) -> None:
     require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
             list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
     require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
 
 
-SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO"}  # algo name -> stable_baselines3 class
+SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO", "sb3_dqn": "DQN"}  # algo name -> stable_baselines3 class
+# SB3 learners that take look-ahead advice by biased action selection: algo name -> their advised class.
+SB3_ADVISED = {"sb3_dqn": "pba_bench.trainers.sb3_advice:AdvisedDQN"}
 
 
 def _validate_sb3(cfg) -> None:
@@ -142,6 +156,8 @@ def _validate_sb3(cfg) -> None:
     if reserved:
         require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
                 "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
+    require(cfg.scheme.name != "ahead" or int(hyper.get("n_steps", 1)) == 1, "algo.hyperparams.n_steps",
+            hyper.get("n_steps"), "1 with scheme=ahead (the look-ahead target is a one-step target)")
     try:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
     except TypeError as exc:
@@ -170,6 +186,11 @@ _SB3 = dict(schema=config.Sb3Config, schema_name="sb3_schema", trainer="pba_benc
             observations=ANY, actions=ANY, schemes=("none", "pbrs", "back"), reproducible_on=ITS_CPU,
             validate=_validate_sb3)
 
+_TD_CONTROL = dict(schema=config.TdControlConfig, schema_name="td_control_schema",
+                   trainer="pba_bench.trainers.td_control:train_run", observations=FINITE, actions=FINITE,
+                   schemes=ALL_SCHEMES + ADVICE_SCHEMES, validate=_validate_td_control, tunable_keys=("algo.lr",),
+                   tasks=("train", "wiewiora_equivalence"), greedy="pba_bench.trainers.td_control:greedy")
+
 ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
     AlgoSpec("ac_tabular", config.AcTabularConfig, "pba_bench.trainers.ac_tabular:train_run", FINITE, FINITE,
              ALL_SCHEMES, validate=_validate_ac_tabular, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
@@ -179,12 +200,15 @@ ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
              validate=_validate_soft_q, tunable_keys=("algo.lr", "algo.alpha"),
              tasks=("train", "soft_q_equivalence"), terminal_potential_tasks=("soft_q_equivalence",),
              greedy="pba_bench.trainers.soft_q:greedy"),
+    AlgoSpec("q_learning", **_TD_CONTROL),
+    AlgoSpec("sarsa", **_TD_CONTROL),
     AlgoSpec("ac_nn", config.AcNNConfig, "pba_bench.trainers.ac_nn:train_run", ANY, ANY, ALL_SCHEMES,
              numerics_version=2, validate=_validate_ac_nn, batch_trainer="pba_bench.trainers.ac_nn:train_batch_runs",
              batchable_keys=AC_NN_BATCHABLE, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
              greedy="pba_bench.trainers.ac_nn:greedy"),
     AlgoSpec("sb3_a2c", **_SB3),
     AlgoSpec("sb3_ppo", **_SB3),
+    AlgoSpec("sb3_dqn", **{**_SB3, "actions": FINITE, "schemes": ALL_SCHEMES}),
     # A user's own training function (docs/trainers.md#your-own-learner); its numbers are its own,
     # so a rerun promises what one on the CPU that made it can (a user's torch, say, may differ by CPU).
     AlgoSpec("external", config.ExternalConfig, "pba_bench.trainers.external:train_run", EVERY_SPACE, EVERY_SPACE,

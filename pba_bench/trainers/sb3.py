@@ -1,10 +1,11 @@
-"""Stable-Baselines3's A2C and PPO on the shaping wrappers (``algo=sb3_a2c|sb3_ppo``, extra ``sb3``).
+"""Stable-Baselines3's A2C, PPO and DQN on the shaping wrappers (``algo=sb3_a2c|sb3_ppo|sb3_dqn``, extra ``sb3``).
 
 The question this answers: does the paper's result hold for a standard library's learner, not
 only for this repo's AC-PBA? The env is the Gymnasium env as is (``gymnasium.make``), wrapped by
 ``PotentialShaping`` (``scheme=pbrs``) or ``LookBackAdvice`` (``scheme=back``) with the scheme's
-potential and the algo's gamma; look-ahead PBA needs the learner's cooperation and is not offered
-(see ``pba_bench.wrappers``). Training stops when the ``episodes``-th episode ends; the curve has
+potential and the algo's gamma; look-ahead PBA needs the learner's cooperation: DQN gets it by biased
+action selection (``pba_bench.trainers.sb3_advice``), A2C and PPO do not offer it (see
+``pba_bench.wrappers``). Training stops when the ``episodes``-th episode ends; the curve has
 the same columns as the env's own trainer, so the report treats these runs like any other.
 """
 
@@ -17,8 +18,9 @@ from pba_bench.config import Sb3Config
 from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.episodes import Progress, make_recorded_env
-from pba_bench.trainers.registry import SB3_CLASSES
+from pba_bench.trainers.registry import SB3_ADVISED, SB3_CLASSES, load
 from pba_bench.trainers.result import RunResult, curve_arrays
+
 
 def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, episodes: int,
           on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None) -> RunResult:
@@ -27,7 +29,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
 
 
 def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
-    """Train SB3 A2C/PPO (``algo.name``) until ``run.episodes`` episodes have ended; one curve row each.
+    """Train SB3 A2C/PPO/DQN (``algo.name``) until ``run.episodes`` episodes have ended; one curve row each.
 
     ``algo.hyperparams`` go to the SB3 constructor (its defaults otherwise); ``algo.gamma`` is both
     the learner's discount and the wrappers'. Deterministic for a seed on one machine (CPU).
@@ -58,10 +60,15 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
             return done < episodes
 
     cls = getattr(stable_baselines3, SB3_CLASSES[algo.name])
+    advice = {}
+    if run.scheme.name == "ahead":  # biased action selection: the learner's own class (registry.SB3_ADVISED)
+        cls = load(SB3_ADVISED[algo.name])
+        advice = {"potential": run.scheme.potential}
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
-        model = cls(algo.policy, recorder, gamma=algo.gamma, seed=seed, device="cpu", **dict(algo.hyperparams))
+        model = cls(algo.policy, recorder, gamma=algo.gamma, seed=seed, device="cpu", **advice,
+                    **dict(algo.hyperparams))
         model.learn(total_timesteps=episodes * recorder.spec.max_episode_steps + 1, callback=StopAfterEpisodes())
     finally:
         torch.set_num_threads(threads)

@@ -1,0 +1,475 @@
+"""Tabular Q-learning and SARSA with advice (Wiewiora, Cottrell & Elkan 2003), DPBA and PIES, on any finite env.
+
+One Q-table over observations, Q0 from ``algo.q_init`` (0, Phi(s) or phi(s, a)). Per step, with
+epsilon_k = epsilon + (epsilon_final - epsilon) * k / E in episode k of E:
+
+1. execute a, observe r, s' (terminated or not);
+2. SARSA, and both learners under DPBA / PIES: draw the next behaviour action a' at s' now, from
+   the tables before this step's update (at termination nothing is drawn);
+3. DPBA, and PIES while xi_k > 0: the learned potential by SARSA on -R' (Harutyunyan et al. 2015,
+   eqs. 9-12): Phi(s,a) += advice_lr * (-R'(s,a,s') + gamma*Phi(s',a') - Phi(s,a)), Phi(terminal) = 0;
+4. Q(s,a) += lr * delta, delta = r + F + gamma*Q(s',b) - Q(s,a) from ``shaping.shaped_td`` (Q(terminal)
+   = 0), where b = a' for SARSA and, for Q-learning, the first argmax of Q(s',.) (``ahead``: of
+   (Q + phi)(s',.), no random draw) and F is
+   ``none``/``pies`` 0; ``pbrs`` gamma*Phi(s') - Phi(s); ``ahead`` gamma*phi(s',b) - phi(s,a);
+   ``back`` phi(s,a) - phi(s_-1,a_-1)/gamma (0 before the first step); ``dpba``
+   gamma*Phi_{t+1}(s',a') - Phi_t(s,a);
+5. Q-learning (not DPBA / PIES): draw a' after the update.
+
+Actions are drawn from the acting values: Q(o,.) (``none``, ``pbrs``, ``back``, ``dpba`` with
+``scheme.acts_on=q``, eq. 17 with Phi0 = 0, "uncorrected"), Q(o,.) + phi(s,.) (``ahead``, biased
+action selection), Q + Phi (``dpba`` with ``acts_on=q_plus_phi``, "corrected"), Q - xi_k Phi
+(``pies``, xi_k = max(0, 1 - k / scheme.xi_episodes)). Epsilon-greedy draws two uniforms per action
+(explore or not, then the random action or the tie among greedy actions: ties, values within
+``TIE_RTOL`` of the largest, broken uniformly), so agents whose values tie differently still read the
+same stream; Boltzmann draws one.
+
+Two implementations consume one numpy Generator in the same order and use the same arithmetic:
+the compiled loop over the env's tabular model, and ``reference_run``, a plain loop over the
+gymnasium env (the oracle, and the trainer of finite envs without a model). Tests prove them equal.
+"""
+
+from __future__ import annotations
+
+from collections import namedtuple
+from collections.abc import Callable
+
+import numba
+import numpy as np
+
+from pba_bench import potentials, shaping
+from pba_bench.config import EXPLORATIONS, Q_INITS, TdControlConfig
+from pba_bench.envs import registry
+from pba_bench.envs import tabular
+from pba_bench.errors import ConfigError
+from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import run as run_
+from pba_bench.trainers.episodes import Progress
+from pba_bench.trainers.result import RunResult, set_row, zero_curve
+from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
+
+CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
+START_GREEDY = "start_greedy"  # a curve column: the greedy action at the start after each episode
+SCHEMES = (*shaping.SCHEMES, "dpba", "pies")
+NONE, PBRS, AHEAD, BACK, DPBA, PIES = range(len(SCHEMES))
+EPSILON_GREEDY, BOLTZMANN = range(len(EXPLORATIONS))
+# Greedy actions are those within this (relative, at least absolute) distance of the largest value:
+# two agents whose tables differ by a potential (Q' = Q + Phi, Wiewiora's equivalences) hold equal
+# values up to rounding, and an exact tie in one may be a 1-ulp gap in the other.
+TIE_RTOL = 1e-9
+
+# What the compiled loop reads: the tables it updates or looks up, the env's outcome model, the rule.
+Tables = namedtuple("Tables", "Q Phi phi_s phi_sa advice")
+Model = namedtuple("Model", "obs_of next_state cum reward terminated n_outcomes draws start_cum draw_start start_state")
+Rule = namedtuple("Rule", "sarsa scheme gamma lr exploration temperature epsilon epsilon_final episodes max_steps "
+                          "advice_lr corrected xi_episodes")
+Trace = namedtuple("Trace", "obs action dq dphi")  # one entry per update (recording runs only)
+
+
+@numba.njit(cache=True)
+def acting_values(Q, o, extra, e, weight, out):
+    """out[0, :] = Q[o, :] + weight * extra[e, :]; exactly Q[o, :] for weight 0."""
+    for b in range(Q.shape[1]):
+        out[0, b] = Q[o, b] + weight * extra[e, b] if weight != 0.0 else Q[o, b]
+
+
+@numba.njit(cache=True)
+def first_argmax(values):
+    """The first index of the largest entry of ``values[0, :]`` (no random draw)."""
+    best = 0
+    for b in range(1, values.shape[1]):
+        if values[0, b] > values[0, best]:
+            best = b
+    return best
+
+
+@numba.njit(cache=True)
+def choose(values, exploration, epsilon, temperature, rng, probs):
+    """An action from the acting values ``values[0, :]``: epsilon-greedy (two uniforms: u < epsilon
+    explores with the action floor(v * n); else the floor(v * m)-th of the m greedy actions, those
+    within ``TIE_RTOL`` of the largest value) or Boltzmann (softmax(values / temperature), one uniform)."""
+    n = values.shape[1]
+    if exploration == BOLTZMANN:
+        boltzmann_row(values, 0, temperature, probs)
+        return sample_action(probs, rng.random())
+    u = rng.random()
+    v = rng.random()
+    if u < epsilon:
+        return min(int(v * n), n - 1)
+    m = values[0, 0]
+    for b in range(1, n):
+        if values[0, b] > m:
+            m = values[0, b]
+    low = m - TIE_RTOL * max(1.0, abs(m))
+    ties = 0
+    for b in range(n):
+        if values[0, b] >= low:
+            ties += 1
+    pick = min(int(v * ties), ties - 1)
+    for b in range(n):
+        if values[0, b] >= low:
+            if pick == 0:
+                return b
+            pick -= 1
+    return n - 1
+
+
+@numba.njit(cache=True)
+def acting_weight(scheme, corrected, xi):
+    """The weight of the learned potential Phi in the acting values (``ahead`` adds phi instead)."""
+    if scheme == DPBA:
+        return 1.0 if corrected else 0.0
+    if scheme == PIES:
+        return -xi
+    return 0.0
+
+
+@numba.njit(cache=True)
+def episode_rates(rule, ep):
+    """(epsilon, xi) of episode ``ep``: epsilon linear from ``epsilon`` to ``epsilon_final`` over the
+    run's episodes, PIES's xi linear from 1 to 0 over ``xi_episodes`` (0 for other schemes)."""
+    eps = rule.epsilon + (rule.epsilon_final - rule.epsilon) * ep / rule.episodes
+    xi = max(0.0, 1.0 - ep / rule.xi_episodes) if rule.scheme == PIES else 0.0
+    return eps, xi
+
+
+@numba.njit(cache=True)
+def td_code(scheme):
+    """The ``shaping.shaped_td`` scheme of a learner's scheme: DPBA's F has look-ahead's form (with
+    the learned Phi), PIES learns Q on the env reward alone."""
+    if scheme == DPBA:
+        return AHEAD
+    if scheme == PIES:
+        return NONE
+    return scheme
+
+
+@numba.njit(cache=True)
+def _act(T, s, o, scheme, weight, rule, eps, rng, vals, probs):
+    if scheme == AHEAD:
+        acting_values(T.Q, o, T.phi_sa, s, 1.0, vals)
+    else:
+        acting_values(T.Q, o, T.Phi, o, weight, vals)
+    return choose(vals, rule.exploration, eps, rule.temperature, rng, probs)
+
+
+@numba.njit(cache=True)
+def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length, reached, start_greedy, trace, k):
+    n_actions = T.Q.shape[1]
+    vals = np.empty((1, n_actions))
+    probs = np.empty(n_actions)
+    learned = R.scheme >= DPBA
+    code = td_code(R.scheme)
+    for ep in range(first, first + count):
+        eps, xi = episode_rates(R, ep)
+        w = acting_weight(R.scheme, R.corrected, xi)
+        s = tabular.start(rng, M.start_cum, M.draw_start, M.start_state)
+        o = M.obs_of[s]
+        a = _act(T, s, o, R.scheme, w, R, eps, rng, vals, probs)
+        phi_prev = 0.0
+        ret = 0.0
+        shaped_ret = 0.0
+        t = 0
+        while True:
+            j = tabular.outcome(s, a, rng, M.cum, M.n_outcomes, M.draws)
+            s2, r, terminated = M.next_state[s, a, j], M.reward[s, a, j], M.terminated[s, a, j]
+            t += 1
+            o2 = M.obs_of[s2]
+            a2 = 0
+            if not terminated and (R.sarsa or learned):
+                a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
+            dphi = 0.0
+            if learned:
+                phi_now = T.Phi[o, a]  # Phi_t(s, a)
+                if R.scheme == DPBA or xi > 0.0:
+                    phi_next = 0.0 if terminated else T.Phi[o2, a2]
+                    dphi = R.advice_lr * (-T.advice[s, a, j] + R.gamma * phi_next - phi_now)
+                    T.Phi[o, a] += dphi
+                phi_next_sa = T.Phi[o2, a2]  # Phi_{t+1}(s', a'); shaped_td takes 0 at termination
+                if R.sarsa:
+                    b = a2
+                else:
+                    acting_values(T.Q, o2, T.Phi, o2, 0.0, vals)
+                    b = first_argmax(vals)
+            else:
+                phi_now = T.phi_sa[s, a]
+                if R.sarsa:
+                    b = a2
+                else:
+                    acting_values(T.Q, o2, T.phi_sa, s2, 1.0 if R.scheme == AHEAD else 0.0, vals)
+                    b = first_argmax(vals)
+                phi_next_sa = T.phi_sa[s2, b]
+            shaped, delta, _ = shaping.shaped_td(code, r, R.gamma, terminated, T.phi_s[s], T.phi_s[s2], phi_now,
+                                                 phi_next_sa, phi_prev, T.Q[o, a], T.Q[o2, b])
+            dq = R.lr * delta
+            T.Q[o, a] += dq
+            if trace.obs.size > 0:
+                trace.obs[k] = o
+                trace.action[k] = a
+                trace.dq[k] = dq
+                trace.dphi[k] = dphi
+                k += 1
+            ret += r
+            shaped_ret += shaped
+            if terminated or t >= R.max_steps:
+                break
+            if not (R.sarsa or learned):
+                a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
+            phi_prev = T.phi_sa[s, a]
+            s, o, a = s2, o2, a2
+        env_return[ep] = ret
+        shaped_return[ep] = shaped_ret
+        length[ep] = t
+        reached[ep] = terminated
+        start_greedy[ep] = _greedy_at(T, M.start_state, M.obs_of[M.start_state], R, ep + 1, vals)
+    return k
+
+
+@numba.njit(cache=True)
+def _greedy_at(T, s, o, R, ep, vals):
+    """The first argmax of the acting values at state s (observed as o) for episode ``ep``."""
+    xi = episode_rates(R, ep)[1]
+    if R.scheme == AHEAD:
+        acting_values(T.Q, o, T.phi_sa, s, 1.0, vals)
+    else:
+        acting_values(T.Q, o, T.Phi, o, acting_weight(R.scheme, R.corrected, xi), vals)
+    return first_argmax(vals)
+
+
+def rule_of(run) -> Rule:
+    """The compiled loop's rule of a ``Run``."""
+    algo, scheme = run.algo, run.scheme
+    return Rule(algo.name == "sarsa", SCHEMES.index(scheme.name), float(algo.gamma), float(algo.lr),
+                EXPLORATIONS.index(algo.exploration), float(algo.temperature), float(algo.epsilon),
+                float(algo.epsilon_final), int(run.episodes), registry.time_limit(run.env), float(scheme.advice_lr),
+                scheme.acts_on == "q_plus_phi", int(scheme.xi_episodes))
+
+
+def observation_tables(env, scheme: potentials.Scheme, q_init: str, model) -> tuple[np.ndarray | None, bool]:
+    """Q0's potential per observation for ``algo.q_init`` (None for ``zero``), tabulated over the
+    model's states, and whether the states that share an observation share its values."""
+    kind = {"potential": "state", "action_potential": "action"}.get(q_init)
+    if kind is None:
+        return None, True
+    phi_s, phi_sa = registry.potential_tables(env, scheme.init_potential(kind), model)
+    table = phi_s[:, None] if kind == "state" else phi_sa
+    per_obs = np.zeros((model.n_obs, table.shape[1]))
+    per_obs[model.obs_of] = table
+    consistent = bool(np.array_equal(per_obs[model.obs_of], table))
+    return np.broadcast_to(per_obs, (model.n_obs, model.n_actions)).copy(), consistent
+
+
+def check_q_init(cfg) -> None:
+    """``ConfigError`` unless ``algo.q_init`` (both non-zero ones for ``experiment=wiewiora_equivalence``)
+    has its potential and, on an env with a tabular model, one value per observation (on the
+    aliased gridworld two states share one); part of validation."""
+    inits = Q_INITS[1:] if cfg.task == "wiewiora_equivalence" else (cfg.algo.q_init,)
+    if inits == ("zero",):
+        return
+    env_spec = registry.spec(cfg.env.name)
+    env = env_spec.schema(**cfg.env)
+    scheme = potentials.from_config(cfg.scheme, cfg.env.name)
+    model = env_spec.tabular_model(env) if env_spec.tabular_model else None
+    for q_init in inits:
+        kind = "state" if q_init == "potential" else "action"
+        if model is None:
+            scheme.init_potential(kind)
+        elif not observation_tables(env, scheme, q_init, model)[1]:
+            key = f"scheme.{kind}_potential"
+            raise ConfigError(f"{key}={cfg.scheme[f'{kind}_potential']} is not allowed with algo.q_init={q_init}: it "
+                              "differs between states that share an observation, and Q0 needs one value per observation")
+
+
+def _acting_table(Q, Phi, phi_obs_sa, scheme: int, corrected: bool, xi: float) -> np.ndarray:
+    """What the greedy policy takes the argmax of, per observation: Q, Q + phi (``ahead``), Q + Phi
+    (corrected DPBA) or Q - xi Phi (PIES)."""
+    if scheme == AHEAD:
+        return Q + phi_obs_sa
+    weight = acting_weight.py_func(scheme, corrected, xi)
+    return Q + weight * Phi if weight != 0.0 else Q.copy()
+
+
+def train(env, scheme: potentials.Scheme | str, algo: TdControlConfig, seed: int, episodes: int,
+          on_progress: Callable[[int], None] | None = None, evaluation: evaluation_.Plan | None = None,
+          record: bool = False) -> RunResult:
+    """``train_run`` of a ``Run`` made from these objects (``record``: see ``train_run``)."""
+    return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, record)
+
+
+def train_run(run, on_progress: Callable[[int], None] | None = None, record: bool = False) -> RunResult:
+    """Train a ``Run``: the compiled loop over the env's tabular model, else ``reference_run``. One curve
+    row per episode, with the column ``start_greedy``: the first argmax of the acting values at the
+    start state (of the first reset, for an env without a model) after the episode; ``params``: Q, Phi (DPBA / PIES) and ``acting`` (what the greedy policy plays).
+    ``record`` (compiled only) keeps every update in ``params``: trace_obs, trace_action, trace_dq
+    (lr * delta) and trace_dphi (the change of Phi at the same entry)."""
+    model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
+    if model is None:
+        if record:
+            raise ValueError(f"env={run.env.name}: recording updates needs a compiled tabular model")
+        return reference_run(run, on_progress)
+    rule = rule_of(run)
+    scheme = run.scheme
+    phi_s, phi_sa = registry.potential_tables(run.env, scheme.potential, model)
+    Q = np.zeros((model.n_obs, model.n_actions))
+    init, _ = observation_tables(run.env, scheme, run.algo.q_init, model)
+    if init is not None:
+        Q += init
+    advice = np.zeros(model.next_state.shape)
+    if scheme.learned:
+        for s, a, j in np.ndindex(*advice.shape):
+            if j < model.n_outcomes[s, a]:
+                advice[s, a, j] = scheme.advice(int(model.obs_of[s]), int(a),
+                                                    int(model.obs_of[model.next_state[s, a, j]]))
+    T = Tables(Q, np.zeros_like(Q), phi_s, phi_sa, advice)
+    M = Model(model.obs_of, model.next_state, model.cum, model.reward, model.terminated, model.n_outcomes,
+              model.draws, model.start_cum, model.draw_start, model.start_state)
+    size = run.episodes * rule.max_steps if record else 0
+    trace = Trace(np.zeros(size, np.int64), np.zeros(size, np.int64), np.zeros(size), np.zeros(size))
+    phi_obs_sa = np.zeros_like(Q)
+    phi_obs_sa[model.obs_of] = phi_sa
+    rng = np.random.default_rng(run.seed)
+    curve = _zero_curve(run.episodes)
+    chunk = max(1, -(-run.episodes // CHUNKS))
+    recorder = evaluation_.Recorder(run)
+    k = 0
+    for first, count in evaluation_.segments(run.episodes, chunk, recorder.plan):
+        k = _run_episodes(T, M, rule, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
+                          curve["reached_goal"], curve[START_GREEDY], trace, k)
+        done = first + count
+        if recorder.due(done):
+            xi = episode_rates.py_func(rule, done)[1]
+            recorder.record(done, int(curve["length"][:done].sum()), evaluation_.greedy_table_policy(
+                _acting_table(Q, T.Phi, phi_obs_sa, rule.scheme, rule.corrected, xi)))
+        if on_progress is not None:
+            on_progress(done)
+    return _result(run, rule, curve, Q, T.Phi, phi_obs_sa, recorder,
+                   dict(trace_obs=trace.obs[:k], trace_action=trace.action[:k], trace_dq=trace.dq[:k],
+                        trace_dphi=trace.dphi[:k]) if record else {})
+
+
+def _zero_curve(episodes: int) -> dict[str, np.ndarray]:
+    curve = zero_curve(episodes)
+    curve[START_GREEDY] = np.zeros(episodes, np.int64)
+    return curve
+
+
+def _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, extra) -> RunResult:
+    xi = episode_rates.py_func(rule, run.episodes)[1]
+    params = {"Q": Q, "acting": _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, xi), **extra}
+    if run.scheme.learned:
+        params["Phi"] = Phi
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table(),
+                     extra_columns=(START_GREEDY,))
+
+
+def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+    """The deterministic policy of a finished run: the first argmax of its acting values per
+    observation (and the identity for the env's actions)."""
+    return evaluation_.greedy_table_policy(result.params["acting"]), lambda a: a
+
+
+def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """The same learner as a plain Python loop over the env's ``gymnasium.make``: the oracle of the
+    compiled loop and the trainer of finite envs without a tabular model. One Generator per run,
+    ``reset(seed=seed)``'s ``np_random``, drawn by env and agent in step order. Potentials are called
+    with the step's observation and info, the advice reward with (obs, action, next_obs); Q0's
+    potential per observation with info = {}."""
+    scheme, rule = run.scheme, rule_of(run)
+    pot = scheme.potential
+    gym_env = run.env_spec.make(run.env)
+    n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
+    Q = np.zeros((n_obs, n_actions))
+    if run.algo.q_init != "zero":
+        init = scheme.init_potential("state" if run.algo.q_init == "potential" else "action")
+        for o in range(n_obs):
+            Q[o] += init(o, {}) if init.kind == "state" else [init(o, {}, b) for b in range(n_actions)]
+    Phi = np.zeros_like(Q)
+    phi_obs_sa = np.zeros_like(Q)  # ahead: phi(o, .) as last seen at o (0 where never seen), for the greedy policy
+    vals, probs = np.empty((1, n_actions)), np.empty(n_actions)
+    act_values, argmax, pick = acting_values.py_func, first_argmax.py_func, choose.py_func
+    rule_td, rates, weight_of = shaping.shaped_td.py_func, episode_rates.py_func, acting_weight.py_func
+    code, learned = td_code.py_func(rule.scheme), scheme.learned
+
+    def phi(kind, o, info, a=None):  # this scheme's potential (0 if it takes the other kind, or none)
+        if pot is None or pot.kind != kind:
+            return 0.0
+        return pot(o, info, a)
+
+    def row(o, info):  # phi(o, .) as a (1, n_actions) table, for acting on Q + phi
+        phi_obs_sa[o] = [phi("action", o, info, b) for b in range(n_actions)]
+        return phi_obs_sa[o:o + 1]
+
+    def act(o, info, w, eps):
+        if rule.scheme == AHEAD:
+            act_values(Q, o, row(o, info), 0, 1.0, vals)
+        else:
+            act_values(Q, o, Phi, o, w, vals)
+        return pick(vals, rule.exploration, eps, rule.temperature, rng, probs)
+
+    curve = _zero_curve(run.episodes)
+    recorder = evaluation_.Recorder(run)
+    progress = Progress(run.episodes, on_progress)
+    o, info = gym_env.reset(seed=run.seed)
+    start_obs, start_info = o, info  # the greedy action at the first start is a curve column
+    rng = gym_env.unwrapped.np_random
+    for ep in range(run.episodes):
+        if ep:
+            o, info = gym_env.reset()
+        eps, xi = rates(rule, ep)
+        w = weight_of(rule.scheme, rule.corrected, xi)
+        a = act(o, info, w, eps)
+        phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
+        while True:
+            info_s = info
+            o2, r, terminated, truncated, info = gym_env.step(a)
+            t += 1
+            a2 = 0
+            if not terminated and (rule.sarsa or learned):
+                a2 = act(o2, info, w, eps)
+            if learned:
+                phi_now = Phi[o, a]
+                if rule.scheme == DPBA or xi > 0.0:
+                    phi_next = 0.0 if terminated else Phi[o2, a2]
+                    Phi[o, a] += rule.advice_lr * (-scheme.advice(o, a, o2) + rule.gamma * phi_next - phi_now)
+                phi_next_sa = Phi[o2, a2]
+                if rule.sarsa:
+                    b = a2
+                else:
+                    act_values(Q, o2, Phi, o2, 0.0, vals)
+                    b = argmax(vals)
+            else:
+                phi_now = phi("action", o, info_s, a)
+                if rule.sarsa:
+                    b = a2
+                elif rule.scheme == AHEAD and not terminated:
+                    act_values(Q, o2, row(o2, info), 0, 1.0, vals)
+                    b = argmax(vals)
+                else:
+                    act_values(Q, o2, Phi, o2, 0.0, vals)
+                    b = argmax(vals)
+                # Potentials are never evaluated at a terminal state (shaped_td takes them as 0 there).
+                phi_next_sa = 0.0 if terminated or code != AHEAD else phi("action", o2, info, b)
+            phi_next = 0.0 if terminated else phi("state", o2, info)
+            shaped, delta, _ = rule_td(code, float(r), rule.gamma, terminated, phi("state", o, info_s), phi_next,
+                                       phi_now, phi_next_sa, phi_prev, Q[o, a], Q[o2, b])
+            Q[o, a] += rule.lr * delta
+            ret += r
+            shaped_ret += shaped
+            if terminated or truncated:
+                break
+            if not (rule.sarsa or learned):
+                a2 = act(o2, info, w, eps)
+            phi_prev = phi("action", o, info_s, a)
+            o, a = o2, a2
+        set_row(curve, ep, ret, shaped_ret, t, terminated)
+        if rule.scheme == AHEAD:
+            act_values(Q, start_obs, row(start_obs, start_info), 0, 1.0, vals)
+        else:
+            act_values(Q, start_obs, Phi, start_obs, weight_of(rule.scheme, rule.corrected, rates(rule, ep + 1)[1]), vals)
+        curve[START_GREEDY][ep] = argmax(vals)
+        if recorder.due(ep + 1):
+            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(
+                _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, rates(rule, ep + 1)[1])))
+        progress.update(ep + 1)
+    gym_env.close()
+    return _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, {})

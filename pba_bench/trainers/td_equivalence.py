@@ -1,0 +1,90 @@
+"""Wiewiora's equivalences as an experiment (``experiment=wiewiora_equivalence``), like Prop. 2's for soft-Q.
+
+(a) PBRS with potential Phi(s) from Q0 learns exactly like no shaping from Q0 + Phi(s) (Wiewiora,
+JAIR 2003); (b) look-ahead advice with biased action selection (acting on Q + phi) learns exactly
+like no advice from Q0 + phi(s, a) (Wiewiora et al., ICML 2003). "Exactly": on the same seed (the
+same random stream) both agents take the same actions, and Q' = Q + Phi after every update. Both
+hold for Q-learning and SARSA, epsilon-greedy and Boltzmann, with Phi(terminal) = 0. A potential
+that changes while learning (DPBA's, corrected) breaks (b) at the first update that changes it.
+"""
+
+from __future__ import annotations
+
+from dataclasses import replace
+
+import numpy as np
+
+from pba_bench import potentials
+from pba_bench.trainers import run as run_
+from pba_bench.trainers import td_control
+
+PAIRS = {"pbrs": "potential", "ahead": "action_potential"}  # shaped scheme -> the q_init that matches it
+
+
+def compare(shaped, plain, tolerance: float = 1e-9) -> dict:
+    """Two recorded runs (``td_control.train_run(..., record=True)``) of which ``plain``'s Q should
+    equal ``shaped``'s Q + Phi (its learned potential, if any) + (Q0' - Q0) at every step.
+
+    Returns whether the action sequences agree, the updates compared (those while both agents took
+    the same actions), the largest gap |(Q + Phi)_k - Q'_k - (Q + Phi - Q')_0| at the entry updated
+    at step k, the first step whose gap exceeds ``tolerance`` (None: none), and the first
+    disagreement of the actions (None: none).
+    """
+    a, b = shaped.params, plain.params
+    n = min(len(a["trace_obs"]), len(b["trace_obs"]))
+    same = (a["trace_obs"][:n] == b["trace_obs"][:n]) & (a["trace_action"][:n] == b["trace_action"][:n])
+    agree = bool(same.all()) and len(a["trace_obs"]) == len(b["trace_obs"])
+    common = n if same.all() else int(np.argmin(same))
+    gaps = step_gaps(a["trace_obs"][:common] * a["Q"].shape[1] + a["trace_action"][:common],
+                     a["trace_dq"][:common] + a["trace_dphi"][:common] - b["trace_dq"][:common])
+    over = np.flatnonzero(np.abs(gaps) > tolerance)
+    return {"actions_agree": agree, "steps_compared": common,
+            "first_disagreement": None if agree else common,
+            "max_abs_delta_q_gap": float(np.abs(gaps).max()) if common else 0.0,
+            "first_gap_step": int(over[0]) if over.size else None}
+
+
+def step_gaps(entry: np.ndarray, diff: np.ndarray) -> np.ndarray:
+    """For updates k touching table entry ``entry[k]`` with difference ``diff[k]`` between the two
+    agents' increments: the running sum of the differences at that entry after update k."""
+    order = np.argsort(entry, kind="stable")
+    sums = np.cumsum(diff[order])
+    starts = np.r_[0, np.flatnonzero(np.diff(entry[order])) + 1]
+    offsets = np.repeat(np.r_[0.0, sums[starts[1:] - 1]], np.diff(np.r_[starts, len(entry)]))
+    gaps = np.empty(len(entry))
+    gaps[order] = sums - offsets
+    return gaps
+
+
+def pair(run, scheme_name: str) -> tuple:
+    """(shaped run, plain run) of equivalence ``scheme_name`` ("pbrs" or "ahead") for a ``Run`` of
+    q_learning or sarsa: the shaped one from Q0 = 0 with the scheme's potential, the plain one
+    (scheme none) from Q0 + that potential."""
+    kind = potentials.kind_of(scheme_name)
+    potential = run.scheme.init_potential(kind)
+    shaped = replace(run, scheme=replace(run.scheme, name=scheme_name, potential=potential),
+                     algo=replace(run.algo, q_init="zero"))
+    plain = replace(run, scheme=replace(run.scheme, name="none", potential=None),
+                    algo=replace(run.algo, q_init=PAIRS[scheme_name]))
+    return shaped, plain
+
+
+def equivalence(run) -> dict:
+    """(a) and (b) on a ``Run``'s env, learner, exploration and seed: per pair, ``compare``'s fields
+    and the largest |Q' - Q - Phi| at the end."""
+    out = {}
+    for scheme_name, q_init in PAIRS.items():
+        shaped_run, plain_run = pair(run, scheme_name)
+        shaped = td_control.train_run(shaped_run, record=True)
+        plain = td_control.train_run(plain_run, record=True)
+        init = plain.params["Q"] - shaped.params["Q"]
+        model = run.env_spec.tabular_model(run.env)
+        table, _ = td_control.observation_tables(run.env, run.scheme, q_init, model)
+        out[scheme_name] = {**compare(shaped, plain), "max_abs_q_gap_final": float(np.abs(init - table).max()),
+                            "terminal_transitions": int(shaped.curve["reached_goal"].sum())}
+    return out
+
+
+def of(env, algo, seed: int, episodes: int) -> dict:
+    """``equivalence`` of a ``Run`` made from objects (the env's built-in potentials)."""
+    return equivalence(run_.of(env, "none", algo, seed, episodes))
