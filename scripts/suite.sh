@@ -4,8 +4,10 @@
 #      seeds), the best seed-averaged mean return over all training episodes: tuning/<task>_<algo>.yaml;
 #   2. ac_nn with those rates x none, pbrs, ahead, back x 10 seeds on MountainCar-v0, Acrobot-v1 and
 #      CartPole-v1; ac_tabular (4 schemes) and soft_q (none, pbrs) x 10 seeds on FrozenLake 8x8;
-#   3. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three;
-#   4. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the MANIFEST.
+#   3. Q-learning and SARSA (rate from scheme=none) x the six schemes x 10 seeds on FrozenLake 8x8;
+#   4. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three, and DQN
+#      x none, pbrs, ahead, back;
+#   5. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the MANIFEST.
 # Budgets are each task's env.default_episodes (conf/env/<task>.yaml); evaluation episodes (greedy
 # / mean action) every $every episodes below and after the last. Resumes if interrupted. Both cores.
 # Never edit this file while it runs: bash reads it as it goes.
@@ -46,11 +48,25 @@ pba-bench -m $L env=frozen_lake_8x8 algo=ac_tabular scheme=none,pbrs,ahead,back 
 pba-bench -m $L env=frozen_lake_8x8 algo=soft_q scheme=none,pbrs seed=0-9 eval_every=300 eval_episodes=100 \
   algo.lr=$(lr frozen_lake_8x8_soft_q lr) algo.alpha=$(lr frozen_lake_8x8_soft_q alpha) hydra.sweep.dir=$OUT/frozen_lake_8x8/soft_q
 
+# Q-learning and SARSA on FrozenLake 8x8: alpha from scheme=none, then all six schemes; DPBA and PIES
+# take toward_goal's value for the action chosen as their advice reward R'(obs, action, next_obs).
+for algo in q_learning sarsa; do
+  pba-bench -m $L env=frozen_lake_8x8 algo=$algo scheme=none seed=100-102 algo.lr=0.03,0.1,0.3 \
+    hydra.sweep.dir=$OUT/tuning/frozen_lake_8x8_$algo
+  python -m pba_bench.report.suite tune $OUT/tuning/frozen_lake_8x8_$algo --out $OUT/tuning/frozen_lake_8x8_$algo.yaml
+  pba-bench -m $L env=frozen_lake_8x8 algo=$algo scheme=none,pbrs,ahead,back,dpba,pies seed=0-9 eval_every=300 \
+    eval_episodes=100 algo.lr=$(lr frozen_lake_8x8_$algo lr) \
+    scheme.advice_reward=pba_bench.suite.frozen_lake_8x8:toward_goal_advice hydra.sweep.dir=$OUT/frozen_lake_8x8/$algo
+done
+
 # Stable-Baselines3 with its defaults. batch_size=5: one job per (algo, scheme), both workers busy.
+# DQN takes look-ahead advice too (biased action selection).
 for spec in $NEURAL; do
   IFS=: read -r task every m <<< "$spec"
   pba-bench -m $L env=$task algo=sb3_a2c,sb3_ppo scheme=none,pbrs,back seed=0-4 eval_every=$every \
     eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3
+  pba-bench -m $L env=$task algo=sb3_dqn scheme=none,pbrs,ahead,back seed=0-4 eval_every=$every \
+    eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3_dqn
 done
 
 python -m pba_bench.report.suite table $OUT/mountain_car_v0 $OUT/acrobot $OUT/cartpole $OUT/frozen_lake_8x8 --out $OUT

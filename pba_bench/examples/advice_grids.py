@@ -125,3 +125,14 @@ TOY_STEPS_TO_GOAL = {0: 1, 1: 0, 2: 2, 3: 3}  # by observation: (1,1), the goal,
 def toy_closer(obs, info) -> float:
     """A state potential on the toy: minus the fewest steps to the goal (0 at the goal)."""
     return -float(TOY_STEPS_TO_GOAL[int(obs)])
+
+
+def grid_closer(obs, info) -> float:
+    """A state potential on the 20x20 grid: minus the L1 distance to the goal over its largest (38)."""
+    row, column = _cell(obs, 20)
+    return -((20 - row) + (20 - column)) / 38.0
+
+
+def grid_toward_goal(obs, action, info) -> float:
+    """An action potential on the 20x20 grid: 1 for right or down (the good advice as phi(s, a))."""
+    return float(int(action) in (1, 2))

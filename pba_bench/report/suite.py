@@ -11,7 +11,7 @@ return, adjusted for every comparison in the table at once (Benjamini-Hochberg,
 ``<env id>.png`` per env (a panel per algo, a line per scheme).
 
 ``python -m pba_bench.report.suite tune DIR --out FILE``: the learning rates (``algo.lr_actor`` and
-``algo.lr_critic``, or soft-Q's ``algo.lr`` and temperature ``algo.alpha``) of the ``scheme=none`` runs with the highest mean env return over
+``algo.lr_critic``, soft-Q's ``algo.lr`` and temperature ``algo.alpha``, or Q-learning's and SARSA's ``algo.lr``) of the ``scheme=none`` runs with the highest mean env return over
 all their training episodes, averaged over seeds, as YAML.
 """
 
@@ -30,7 +30,7 @@ from pba_bench.report.collect import Collection, collect
 from pba_bench.trainers import registry as algos
 
 ROW_KEYS = ("env.id", "algo.name", "scheme.name")
-SCHEME_ORDER = ("none", "pbrs", "ahead", "back")
+SCHEME_ORDER = ("none", "pbrs", "ahead", "back", "dpba", "pies")
 FIRST_PART = 0.25  # share of the training episodes whose mean return measures early learning
 
 

@@ -55,21 +55,24 @@ class AdvisedDQN(DQN):
         super().__init__(*args, **kwargs)
         self.policy.potential = potential
 
+    def advised_target(self, batch) -> th.Tensor:
+        """y = r + gamma (1 - done) max_a' (Q^-(s',a') + phi(s',a')) - phi(s,a) of a replay batch, (batch, 1)."""
+        n_actions = int(self.action_space.n)
+        with th.no_grad():
+            advised_next = self.q_net_target(batch.next_observations) + advice_table(
+                self.potential, batch.next_observations, n_actions)
+            best_next = advised_next.max(dim=1).values.reshape(-1, 1)
+            phi_now = th.gather(advice_table(self.potential, batch.observations, n_actions), 1, batch.actions.long())
+            return batch.rewards + (1 - batch.dones) * self.gamma * best_next - phi_now
+
     def train(self, gradient_steps: int, batch_size: int = 100) -> None:
         """SB3's DQN update with the look-ahead target (one-step returns)."""
         self.policy.set_training_mode(True)
         self._update_learning_rate(self.policy.optimizer)
-        n_actions = int(self.action_space.n)
         losses = []
         for _ in range(gradient_steps):
             batch = self.replay_buffer.sample(batch_size, env=self._vec_normalize_env)
-            with th.no_grad():
-                advised_next = self.q_net_target(batch.next_observations) + advice_table(
-                    self.potential, batch.next_observations, n_actions)
-                best_next = advised_next.max(dim=1).values.reshape(-1, 1)
-                phi_now = th.gather(advice_table(self.potential, batch.observations, n_actions), 1,
-                                    batch.actions.long())
-                target = batch.rewards + (1 - batch.dones) * self.gamma * best_next - phi_now
+            target = self.advised_target(batch)
             current = th.gather(self.q_net(batch.observations), 1, batch.actions.long())
             loss = F.smooth_l1_loss(current, target)
             losses.append(loss.item())
