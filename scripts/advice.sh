@@ -7,34 +7,56 @@
 # gamma 0.99, epsilon 0.1, 400 episodes, 10,000-step cap. Resumes if interrupted. Both cores.
 # Never edit this file while it runs: bash reads it as it goes.
 #   bash scripts/advice.sh
+#   bash scripts/advice.sh --check-resume   # resume a copy of each committed sweep: each must launch 0 runs
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-outputs/advice}
 SEEDS=${SEEDS:-0-99}
+MODE=${1:-run}
 start=$(date +%s)
 L=hydra/launcher=parallel
 EX=pba_bench.examples.advice_grids
+WORK=$(mktemp -d)
+trap 'rm -rf "$WORK"' EXIT
+status=0
+
+sweep() {  # sweep FOLDER OVERRIDES...: the sweep into $OUT/FOLDER, or with --check-resume on a copy of it
+  local dir=$1 copy out
+  shift
+  if [ "$MODE" = --check-resume ]; then
+    copy="$WORK/$(echo "$dir" | tr / _)"
+    cp -r "$OUT/$dir" "$copy"
+    out=$(pba-bench -m "$@" hydra.sweep.dir="$copy" 2>&1 | grep -E "already complete|error|repairing" || true)
+    echo "== $OUT/$dir: $out"
+    echo "$out" | grep -q "launching 0$" || status=1
+  else
+    pba-bench -m $L "$@" hydra.sweep.dir="$OUT/$dir"
+  fi
+}
 
 TOY="env=advice_toy algo=sarsa algo.gamma=0.3 algo.epsilon=0.1 algo.epsilon_final=0 seed=$SEEDS batch_size=50"
-pba-bench -m $L $TOY scheme=none algo.lr=0.05 hydra.sweep.dir=$OUT/toy/sarsa
-pba-bench -m $L $TOY scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:toy_good algo.lr=0.2 \
-  scheme.advice_lr=0.1 hydra.sweep.dir=$OUT/toy/dpba_good
-pba-bench -m $L $TOY scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:toy_bad algo.lr=0.05 \
-  scheme.advice_lr=0.2 hydra.sweep.dir=$OUT/toy/dpba_bad
-pba-bench -m $L $TOY scheme=pies scheme.advice_reward=$EX:toy_good algo.lr=0.05 scheme.advice_lr=0.2 \
-  scheme.xi_episodes=50 hydra.sweep.dir=$OUT/toy/pies_good
-pba-bench -m $L $TOY scheme=pies scheme.advice_reward=$EX:toy_bad algo.lr=0.1 scheme.advice_lr=0.2 \
-  scheme.xi_episodes=5 hydra.sweep.dir=$OUT/toy/pies_bad
+sweep toy/sarsa $TOY scheme=none algo.lr=0.05
+sweep toy/dpba_good $TOY scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:toy_good algo.lr=0.2 \
+  scheme.advice_lr=0.1
+sweep toy/dpba_bad $TOY scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:toy_bad algo.lr=0.05 \
+  scheme.advice_lr=0.2
+sweep toy/pies_good $TOY scheme=pies scheme.advice_reward=$EX:toy_good algo.lr=0.05 scheme.advice_lr=0.2 \
+  scheme.xi_episodes=50
+sweep toy/pies_bad $TOY scheme=pies scheme.advice_reward=$EX:toy_bad algo.lr=0.1 scheme.advice_lr=0.2 \
+  scheme.xi_episodes=5
 
 GRID="env=advice_grid algo=sarsa algo.gamma=0.99 algo.epsilon=0.1 algo.epsilon_final=0.1 seed=$SEEDS batch_size=50"
-pba-bench -m $L $GRID scheme=none algo.lr=0.05 hydra.sweep.dir=$OUT/grid/sarsa
+sweep grid/sarsa $GRID scheme=none algo.lr=0.05
 for advice in good bad; do
-  pba-bench -m $L $GRID scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:grid_$advice algo.lr=0.1 \
-    scheme.advice_lr=0.01 hydra.sweep.dir=$OUT/grid/dpba_$advice
-  pba-bench -m $L $GRID scheme=pies scheme.advice_reward=$EX:grid_$advice algo.lr=0.05 scheme.advice_lr=0.5 \
-    scheme.xi_episodes=100 hydra.sweep.dir=$OUT/grid/pies_$advice
+  sweep grid/dpba_$advice $GRID scheme=dpba scheme.acts_on=q,q_plus_phi scheme.advice_reward=$EX:grid_$advice algo.lr=0.1 \
+    scheme.advice_lr=0.01
+  sweep grid/pies_$advice $GRID scheme=pies scheme.advice_reward=$EX:grid_$advice algo.lr=0.05 scheme.advice_lr=0.5 \
+    scheme.xi_episodes=100
 done
 
+if [ "$MODE" = --check-resume ]; then
+  exit $status
+fi
 python -m pba_bench.report.advice $OUT/toy $OUT/grid --out $OUT
 python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/advice.sh" \
   --pack toy/sarsa toy/dpba_good toy/dpba_bad toy/pies_good toy/pies_bad grid/sarsa grid/dpba_good grid/dpba_bad \

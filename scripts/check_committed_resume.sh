@@ -2,8 +2,8 @@
 # Resume every committed sweep under outputs/ on a copy, with the command that made it: each must
 # print "N of N runs already complete, skipped; launching 0" (a copy, because a resume rewrites the
 # sweep's multirun.yaml and report). Run after a change to configs, records or numerics.
-#   bash scripts/check_committed_resume.sh      (18 min, measured: 33 sweeps, 10,370 runs composed and checked;
-#   the packed studies are unpacked on their copies first)
+#   bash scripts/check_committed_resume.sh      (18 min for the 33 sweeps before the advice study's 10, measured;
+#   27.5 min for all 43 with the suite running beside it; packed studies are unpacked on their copies first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 WORK=$(mktemp -d)
@@ -29,4 +29,5 @@ resume outputs/lr_sensitivity/gridworld $SCHEMES seed=0-19 algo.lr_actor=0.2,0.0
 resume outputs/lr_sensitivity/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-19 \
   algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120
 python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
+bash scripts/advice.sh --check-resume || status=1  # DPBA and PIES (outputs/advice)
 exit $status

@@ -160,6 +160,21 @@ def test_experiment_soft_q_equivalence(tmp_path):
     assert json.loads((tmp_path / "eq1/summary.json").read_text())["max_abs_delta_q_gap"] > 0.05
 
 
+@pytest.mark.slow  # end to end (pytest -m slow; .ci/run runs it)
+def test_experiment_wiewiora_equivalence(tmp_path):
+    proc = cli(tmp_path, "experiment=wiewiora_equivalence", "env.alias=false", "episodes=40", "algo=sarsa",
+               "hydra.run.dir=ww")
+    assert "pbrs: max |dQ - dQ'|" in proc.stdout and "actions agree: True" in proc.stdout
+    s = json.loads((tmp_path / "ww/summary.json").read_text())
+    assert s["task"] == "wiewiora_equivalence" and s["algo"] == "sarsa"
+    for pair in ("pbrs", "ahead"):
+        assert s[pair]["actions_agree"] and s[pair]["max_abs_delta_q_gap"] < 1e-9
+    # on the aliased gridworld the look-ahead potential has no Q0 over observations: one line, no work
+    proc = cli(tmp_path, "experiment=wiewiora_equivalence", "hydra.run.dir=ww_aliased", check=False)
+    assert proc.returncode == 2 and "is not allowed with algo.q_init=action_potential" in proc.stderr
+    assert not (tmp_path / "ww_aliased" / "summary.json").exists()
+
+
 def test_experiment_exact_prints_the_memoryless_optimum(tmp_path):
     proc = cli(tmp_path, "experiment=exact", "hydra.run.dir=ex")
     assert "J* (fully observed) = 998.950000" in proc.stdout

@@ -45,7 +45,7 @@ def test_every_relative_link_and_image_resolves(page):
 
 def test_the_readme_is_short_and_its_set_up_is_what_ci_runs():
     readme = (ROOT / "README.md").read_text()
-    assert len(readme.splitlines()) <= 190  # the suite's table (38 lines) is the README's by design
+    assert len(readme.splitlines()) <= 190  # reference material (the suite's full table too) lives in docs/
     setup = bash_blocks(readme)[0]
     assert setup == ['pip install -e ".[dev]"', "pytest"]
     ci = (ROOT / ".ci/run").read_text().splitlines()

@@ -101,6 +101,15 @@ COMMITTED = [
      "eval_episodes=100,eval_every=300,scheme=back,seed=3", None),
     ("suite/cartpole/ac_nn/algo.lr_actor=0.0003,algo.lr_critic=0.001,algo=ac_nn,env=cartpole,eval_episodes=10,"
      "eval_every=40,scheme=back,seed=0", 2),
+    # DQN whole: its epsilon schedule spans a fraction of the budget, so a shorter rerun is another run
+    ("suite/acrobot/sb3_dqn/algo=sb3_dqn,env=acrobot,eval_episodes=10,eval_every=20,scheme=back,seed=1", None),
+    # the advice experiments (packed): DPBA uncorrected with bad advice on the toy, PIES on the 20x20 grid
+    ("advice/toy/dpba_bad/algo.epsilon=0.1,algo.epsilon_final=0,algo.gamma=0.3,algo.lr=0.05,algo=sarsa,"
+     "env=advice_toy,scheme.acts_on=q,scheme.advice_lr=0.2,scheme.advice_reward=pba_bench.examples.advice_grids\\:"
+     "toy_bad,scheme=dpba,seed=7", None),
+    ("advice/grid/pies_bad/algo.epsilon=0.1,algo.epsilon_final=0.1,algo.gamma=0.99,algo.lr=0.05,algo=sarsa,"
+     "env=advice_grid,scheme.advice_lr=0.5,scheme.advice_reward=pba_bench.examples.advice_grids\\:grid_bad,"
+     "scheme.xi_episodes=100,scheme=pies,seed=3", None),
 ]
 
 

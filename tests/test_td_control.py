@@ -149,6 +149,7 @@ ENVS = {
                              state_potential="pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8",
                              action_potential="pba_bench.suite.frozen_lake_8x8:toward_goal"),
     "cliff": GymConfig(id="CliffWalking-v1", max_episode_steps=100),
+    "taxi": GymConfig(id="Taxi-v4", max_episode_steps=60),
     "toy": TOY,
 }
 
@@ -160,7 +161,7 @@ def scheme_on(env_key: str, name: str) -> potentials.Scheme:
                              acts_on="q_plus_phi" if env_key == "toy" else "q")
     if env_key == "toy":
         return toy_scheme(name)
-    if env_key == "cliff":
+    if env_key in ("cliff", "taxi"):
         pot = {"pbrs": "pba_bench.examples.corridor:closer", "ahead": "pba_bench.examples.corridor:go_right",
                "back": "pba_bench.examples.corridor:go_right"}.get(name)
         return potentials.Scheme(name, pot and potentials.resolve(pot, potentials.kind_of(name)))

@@ -13,7 +13,36 @@ from pba_bench.errors import ConfigError, PbaBenchError
 
 SEED_RANGE = "an integer in [0, 4294967295]"
 
+ADVICE = "scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"
+
 REJECTED = [
+    (["algo=q_learning", "algo.exploration=greedy"],
+     "algo.exploration=greedy is not allowed: one of ['epsilon_greedy', 'boltzmann']"),
+    (["algo=sarsa", "algo.epsilon=1.5"], "algo.epsilon=1.5 is not allowed: a probability in [0, 1]"),
+    (["algo=sarsa", "algo.epsilon_final=-0.1"], "algo.epsilon_final=-0.1 is not allowed: a probability in [0, 1]"),
+    (["algo=q_learning", "algo.temperature=0"], "algo.temperature=0.0 is not allowed: a finite temperature > 0"),
+    (["algo=q_learning", "algo.lr=2"], "algo.lr=2.0 is not allowed: a learning rate in (0, 1]"),
+    (["algo=q_learning", "algo.q_init=one"],
+     "algo.q_init=one is not allowed: one of ['zero', 'potential', 'action_potential']"),
+    (["algo=q_learning", "algo.q_init=action_potential"],  # the aliased gridworld's look-ahead potential
+     "scheme.action_potential=pba_bench.paper_potentials:puddle_jump_pba is not allowed with "
+     "algo.q_init=action_potential: it differs between states that share an observation"),
+    (["algo=q_learning", "experiment=wiewiora_equivalence"], "is not allowed with algo.q_init=action_potential"),
+    (["algo=sarsa", "env=gym", "env.id=FrozenLake-v1", "scheme=none", "algo.q_init=potential"],
+     "scheme.state_potential=None is not allowed: algo.q_init=potential needs a state potential"),
+    (["algo=q_learning", "scheme=dpba"], "scheme.advice_reward=None is not allowed: scheme=dpba needs an advice reward"),
+    (["algo=sarsa", "scheme=pies", "scheme.advice_reward=no.such:fn"], "scheme.advice_reward=no.such:fn cannot be imported"),
+    (["algo=sarsa", "scheme=pies", "scheme.advice_reward=pba_bench.examples.corridor:closer"],
+     "scheme.advice_reward=pba_bench.examples.corridor:closer has signature (obs, info), which cannot be called"),
+    (["algo=sarsa", "scheme=dpba", ADVICE, "scheme.acts_on=phi"],
+     "scheme.acts_on=phi is not allowed: one of ['q', 'q_plus_phi']"),
+    (["algo=sarsa", "scheme=dpba", ADVICE, "scheme.advice_lr=0"], "scheme.advice_lr=0.0 is not allowed: a finite learning rate > 0"),
+    (["algo=sarsa", "scheme=pies", ADVICE, "scheme.xi_episodes=0"], "scheme.xi_episodes=0 is not allowed: an integer >= 1"),
+    (["scheme=dpba", ADVICE], "scheme=dpba is not allowed: algo=ac_tabular supports ['none', 'pbrs', 'ahead', 'back']"),
+    (["env=cartpole", "algo=sb3_dqn", "scheme=ahead", "+algo.hyperparams.n_steps=3"],
+     "algo.hyperparams.n_steps=3 is not allowed: 1 with scheme=ahead"),
+    (["env=mountain_car", "algo=sb3_dqn"], "algo=sb3_dqn is not allowed: env=mountain_car has observations Box(2,) and "
+     "actions Box(1,)"),
     (["seed=-1"], f"seed=-1 is not allowed: {SEED_RANGE}"),
     (["seed=4294967296"], f"seed=4294967296 is not allowed: {SEED_RANGE}"),
     (["algo=sb3_a2c", "scheme=back", "seed=-5"], f"seed=-5 is not allowed: {SEED_RANGE}"),

@@ -49,7 +49,7 @@ from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
 CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
-START_GREEDY = "start_greedy"  # a curve column: the greedy action at the start after each episode
+START_GREEDY = "start_greedy"  # a curve column: the greedy action at the run's first start after each episode
 SCHEMES = (*shaping.SCHEMES, "dpba", "pies")
 NONE, PBRS, AHEAD, BACK, DPBA, PIES = range(len(SCHEMES))
 EPSILON_GREEDY, BOLTZMANN = range(len(EXPLORATIONS))
@@ -154,7 +154,8 @@ def _act(T, s, o, scheme, weight, rule, eps, rng, vals, probs):
 
 
 @numba.njit(cache=True)
-def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length, reached, start_greedy, trace, k):
+def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length, reached, start_greedy, first_start,
+                  trace, k):
     n_actions = T.Q.shape[1]
     vals = np.empty((1, n_actions))
     probs = np.empty(n_actions)
@@ -164,6 +165,8 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
         eps, xi = episode_rates(R, ep)
         w = acting_weight(R.scheme, R.corrected, xi)
         s = tabular.start(rng, M.start_cum, M.draw_start, M.start_state)
+        if ep == 0:
+            first_start[0] = s
         o = M.obs_of[s]
         a = _act(T, s, o, R.scheme, w, R, eps, rng, vals, probs)
         phi_prev = 0.0
@@ -221,7 +224,7 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
         shaped_return[ep] = shaped_ret
         length[ep] = t
         reached[ep] = terminated
-        start_greedy[ep] = _greedy_at(T, M.start_state, M.obs_of[M.start_state], R, ep + 1, vals)
+        start_greedy[ep] = _greedy_at(T, first_start[0], M.obs_of[first_start[0]], R, ep + 1, vals)
     return k
 
 
@@ -298,8 +301,8 @@ def train(env, scheme: potentials.Scheme | str, algo: TdControlConfig, seed: int
 
 def train_run(run, on_progress: Callable[[int], None] | None = None, record: bool = False) -> RunResult:
     """Train a ``Run``: the compiled loop over the env's tabular model, else ``reference_run``. One curve
-    row per episode, with the column ``start_greedy``: the first argmax of the acting values at the
-    start state (of the first reset, for an env without a model) after the episode; ``params``: Q, Phi (DPBA / PIES) and ``acting`` (what the greedy policy plays).
+    row per episode, with the column ``start_greedy``: the first argmax of the acting values, after
+    the episode, at the state the run's first episode started in; ``params``: Q, Phi (DPBA / PIES) and ``acting`` (what the greedy policy plays).
     ``record`` (compiled only) keeps every update in ``params``: trace_obs, trace_action, trace_dq
     (lr * delta) and trace_dphi (the change of Phi at the same entry)."""
     model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
@@ -331,10 +334,11 @@ def train_run(run, on_progress: Callable[[int], None] | None = None, record: boo
     curve = _zero_curve(run.episodes)
     chunk = max(1, -(-run.episodes // CHUNKS))
     recorder = evaluation_.Recorder(run)
+    first_start = np.zeros(1, np.int64)  # the state the run's first episode starts in
     k = 0
     for first, count in evaluation_.segments(run.episodes, chunk, recorder.plan):
         k = _run_episodes(T, M, rule, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
-                          curve["reached_goal"], curve[START_GREEDY], trace, k)
+                          curve["reached_goal"], curve[START_GREEDY], first_start, trace, k)
         done = first + count
         if recorder.due(done):
             xi = episode_rates.py_func(rule, done)[1]

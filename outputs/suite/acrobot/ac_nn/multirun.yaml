@@ -153,12 +153,12 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/wt
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/wt/pba_bench/conf
+    - path: /work/main/pba_bench/conf
       schema: file
       provider: main
     - path: ''
@@ -168,9 +168,9 @@ hydra:
     choices:
       experiment: null
       setting: paper_text
-      algo: ac_nn
       scheme: back
       env: acrobot
+      algo: ac_nn
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -191,6 +191,7 @@ env:
   converge_window: 100
   state_potential: pba_bench.suite.acrobot:tip_height
   action_potential: pba_bench.suite.acrobot:torque_along_swing
+  advice_reward: null
 scheme:
   name: back
   potential: ${scheme.action_potential}
@@ -199,6 +200,10 @@ scheme:
   state_potential: ${env.state_potential}
   action_potential: ${env.action_potential}
   lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
 algo:
   name: ac_nn
   lr_actor: 0.0001

@@ -152,12 +152,12 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/wt
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/wt/pba_bench/conf
+    - path: /work/main/pba_bench/conf
       schema: file
       provider: main
     - path: ''
@@ -167,9 +167,9 @@ hydra:
     choices:
       experiment: null
       setting: paper_text
-      algo: soft_q
       scheme: back
       env: frozen_lake_8x8
+      algo: soft_q
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -191,6 +191,7 @@ env:
   converge_window: 100
   state_potential: pba_bench.suite.frozen_lake_8x8:closer_to_goal_8x8
   action_potential: pba_bench.suite.frozen_lake_8x8:toward_goal
+  advice_reward: null
 scheme:
   name: back
   potential: ${scheme.action_potential}
@@ -199,6 +200,10 @@ scheme:
   state_potential: ${env.state_potential}
   action_potential: ${env.action_potential}
   lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
 algo:
   name: soft_q
   alpha: 0.2

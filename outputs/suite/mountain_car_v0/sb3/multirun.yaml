@@ -151,12 +151,12 @@ hydra:
   runtime:
     version: 1.3.8
     version_base: '1.3'
-    cwd: /work/wt
+    cwd: /work/main
     config_sources:
     - path: hydra.conf
       schema: pkg
       provider: hydra
-    - path: /work/wt/pba_bench/conf
+    - path: /work/main/pba_bench/conf
       schema: file
       provider: main
     - path: ''
@@ -166,9 +166,9 @@ hydra:
     choices:
       experiment: null
       setting: paper_text
-      algo: ac_tabular
       scheme: back
       env: mountain_car_v0
+      algo: ac_nn
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -189,6 +189,7 @@ env:
   converge_window: 100
   state_potential: pba_bench.suite.mountain_car_v0:energy
   action_potential: pba_bench.suite.mountain_car_v0:push_along_velocity
+  advice_reward: null
 scheme:
   name: back
   potential: ${scheme.action_potential}
@@ -197,12 +198,19 @@ scheme:
   state_potential: ${env.state_potential}
   action_potential: ${env.action_potential}
   lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
 algo:
-  name: ac_tabular
-  lr_actor: 0.2
-  lr_critic: 0.001
-  gamma: 1.0
-  actor_update: softmax
+  name: ac_nn
+  lr_actor: 1.0e-05
+  lr_critic: 0.00056
+  gamma: 0.99
+  hidden:
+  - 64
+  - 64
+  dtype: float32
 seed: 0
 episodes: ${env.default_episodes}
 name: default
