@@ -13,10 +13,15 @@ import pytest
 pytestmark = pytest.mark.slow  # builds a wheel and a venv, compiles every kernel afresh there
 
 # Extra overrides a preset needs to make a valid run on its own: env=gym has no id and no built-in
-# potentials (the README's example ones, which ship in the wheel too), soft-Q serves none/pbrs only.
+# potentials (the README's example ones, which ship in the wheel too), soft-Q serves none/pbrs only,
+# DPBA and PIES need an advice reward and a learner that takes them.
 NEEDS = {"env=gym": ["env.id=CartPole-v1", "algo=ac_nn",
                      "scheme.action_potential=pba_bench.examples.cartpole:push_under_the_lean"],
-         "algo=soft_q": ["scheme=pbrs"], "algo=external": ["algo.train=pba_bench.examples.reinforce:train"]}
+         "algo=soft_q": ["scheme=pbrs"], "algo=external": ["algo.train=pba_bench.examples.reinforce:train"],
+         # the gridworld has no advice reward built in, and its aliased look-ahead potential no Q0
+         "scheme=dpba": ["algo=sarsa", "scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"],
+         "scheme=pies": ["algo=sarsa", "scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"],
+         "experiment=wiewiora_equivalence": ["env.alias=false"]}
 TINY = ["episodes=1", "env.max_episode_steps=20"]
 
 CHECK = r"""
@@ -65,7 +70,8 @@ def test_every_preset_composes_and_every_env_trains_from_the_wheel(wheel_venv, t
     assert presets <= set(done["composed"])  # the wheel carries every preset of the repo
     assert done["trained"] == {  # each env preset's own default learner (env=gym has none: algo= given)
         "acrobot": ["ac_nn", 1], "cartpole": ["ac_nn", 1], "frozen_lake_8x8": ["ac_tabular", 1], "gym": ["ac_nn", 1],
-        "mountain_car": ["ac_nn", 1], "mountain_car_v0": ["ac_nn", 1], "puddle_jump": ["ac_tabular", 1]}
+        "mountain_car": ["ac_nn", 1], "mountain_car_v0": ["ac_nn", 1], "puddle_jump": ["ac_tabular", 1],
+        "advice_toy": ["sarsa", 1], "advice_grid": ["sarsa", 1]}
 
 
 def test_the_console_scripts_run_from_the_wheel(wheel_venv, tmp_path):
