@@ -9,7 +9,8 @@ floats within ``build.EXACT_RTOL`` (exact analyses solve linear systems with the
 
 A training run compares ``curve.csv`` (or its gzip-packed ``curve.csv.gz``); with ``--episodes K``
 only the first K episodes are retrained and compared with the stored curve's first K rows (a
-run's early episodes never depend on how many follow). A whole rerun of a run with evaluation
+run's early episodes never depend on how many follow; a learner whose spec says otherwise,
+``prefix_reruns=False``, is refused that in one line). A whole rerun of a run with evaluation
 episodes compares its ``eval.csv`` too. An experiment run (``experiment=...``),
 or a run whose curve was pruned from committed results, compares its ``summary.json`` without
 the timing.
@@ -81,7 +82,11 @@ def _rerun(run_dir: Path, folder: Path, episodes: int | None) -> tuple[bool, str
             within = f"floats within {build.EXACT_RTOL:g} relative" if exact else "bit for bit"
             return True, f"{run_dir}: summary.json matches ({within}, timing aside)"
         return False, f"{run_dir}: summary.json DIFFERS from the stored one"
-    if algos.spec(cfg.algo.name).reproducible_on == algos.ITS_CPU:
+    algo = algos.spec(cfg.algo.name)
+    if episodes is not None and episodes < int(cfg.episodes) and not algo.prefix_reruns:
+        return False, (f"{run_dir}: --episodes={episodes} is not allowed for algo={algo.name}: its first episodes "
+                       "depend on its episode budget (a schedule spans the whole run); rerun it whole")
+    if algo.reproducible_on == algos.ITS_CPU:
         made, here = made_on(run_dir, record), machine.cpu_model()
         if made != here:
             return _retrains_like(run_dir, folder, cfg, episodes, made, here)

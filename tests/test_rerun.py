@@ -99,3 +99,15 @@ def test_summaries_of_exact_analyses_agree_within_the_stated_tolerance():
     assert not rerun.agree({**stored, "policy": [0.5, 1.0, 0.0]}, stored, build.EXACT_RTOL)
     assert not rerun.agree({**stored, "deterministic": 1}, stored, build.EXACT_RTOL)
     assert not rerun.agree({**stored, "n": 3.0000001}, stored, build.EXACT_RTOL)
+
+
+def test_a_learner_whose_first_episodes_depend_on_its_budget_is_rerun_whole_only():
+    from pathlib import Path
+
+    from pba_bench import rerun
+    from pba_bench.trainers import registry as algos
+
+    assert [n for n, s in algos.ALGOS.items() if not s.prefix_reruns] == ["sb3_dqn"]  # its epsilon spans the budget
+    run_dir = next((Path(__file__).resolve().parents[1] / "outputs/suite/acrobot/sb3_dqn").glob("*seed=1"))
+    match, message = rerun.rerun(run_dir, episodes=3)  # refused before any training
+    assert not match and "--episodes=3 is not allowed for algo=sb3_dqn" in message and "rerun it whole" in message

@@ -59,7 +59,10 @@ class AlgoSpec:
       one action -> what ``env.step`` takes), as its evaluation episodes play it; None where the
       result keeps no parameters (SB3, a user's learner);
     - ``fingerprint(cfg) -> str | None``: what identifies the learner's code beyond its numerics
-      version (a user's module's SHA-256), recorded in the run record and compared on resume.
+      version (a user's module's SHA-256), recorded in the run record and compared on resume;
+    - ``prefix_reruns``: a run's first K episodes do not depend on its episode budget, so
+      ``pba-bench-rerun --episodes K`` can check them (False: a schedule spans the budget, as DQN's
+      epsilon does).
     """
 
     name: str
@@ -80,6 +83,7 @@ class AlgoSpec:
     terminal_potential_tasks: tuple[str, ...] = ()
     greedy: str | None = None
     fingerprint: Callable[[Any], str | None] | None = None
+    prefix_reruns: bool = True
 
     @property
     def lockstep(self) -> bool:
@@ -208,7 +212,8 @@ ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
              greedy="pba_bench.trainers.ac_nn:greedy"),
     AlgoSpec("sb3_a2c", **_SB3),
     AlgoSpec("sb3_ppo", **_SB3),
-    AlgoSpec("sb3_dqn", **{**_SB3, "actions": FINITE, "schemes": ALL_SCHEMES}),
+    # DQN's epsilon decays over exploration_fraction of total_timesteps (episodes x the time limit)
+    AlgoSpec("sb3_dqn", **{**_SB3, "actions": FINITE, "schemes": ALL_SCHEMES, "prefix_reruns": False}),
     # A user's own training function (docs/trainers.md#your-own-learner); its numbers are its own,
     # so a rerun promises what one on the CPU that made it can (a user's torch, say, may differ by CPU).
     AlgoSpec("external", config.ExternalConfig, "pba_bench.trainers.external:train_run", EVERY_SPACE, EVERY_SPACE,
