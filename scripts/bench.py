@@ -20,12 +20,13 @@ import time
 
 import numpy as np
 
-from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
+from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig, TdControlConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs.gym_env import GymConfig
 import ac_nn_torch  # noqa: E402  (beside this script: the torch baseline)
-from pba_bench.trainers import ac_nn, ac_tabular, soft_q
+from pba_bench.trainers import ac_nn, ac_tabular, soft_q, td_control
+from pba_bench.trainers import run as run_
 
 
 def steps_per_second(fn, *args) -> tuple[float, int]:
@@ -48,6 +49,14 @@ def bench_tabular(quick: bool) -> list[tuple[str, float, str, float]]:
     soft_q.train(env, "pbrs", SoftQConfig(), 0, 1)  # compile
     sq, _ = steps_per_second(soft_q.train, env, "pbrs", SoftQConfig(), 0, fast_episodes // 10)
     rows.append(("tabular soft-Q (pbrs), compiled", sq, "plain AC-PBA loop", sq / ref))
+    for name in ("q_learning", "sarsa"):  # Q-learning and SARSA with look-back advice, against their own plain loop
+        run = run_.of(env, "back", TdControlConfig(name=name), 0, fast_episodes)
+        td_control.train_run(run_.of(env, "back", TdControlConfig(name=name), 0, 1))  # compile
+        fast, _ = steps_per_second(td_control.train_run, run)
+        ref, _ = steps_per_second(td_control.reference_run, run_.of(env, "back", TdControlConfig(name=name), 0,
+                                                                     ref_episodes))
+        rows.append((f"tabular {name} (back), compiled", fast, "plain Python loop", fast / ref))
+        rows.append((f"tabular {name} (back), plain Python loop", ref, "-", 1.0))
     return rows
 
 
