@@ -27,8 +27,10 @@ from pba_bench.errors import ConfigError, PotentialError
 STATE_SCHEMES = ("pbrs",)
 ACTION_SCHEMES = ("ahead", "back")
 ADVICE_SCHEMES = ("dpba", "pies")  # a potential learned from scheme.advice_reward (trainers/td_control.py)
-SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)"}  # how each kind is called
-ADVICE_SIGNATURE = "(obs, action, next_obs)"
+# How each kind is called; an advice reward (DPBA, PIES) is called like an action potential, with
+# the next observation where an action potential takes its info.
+SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)", "advice": "(obs, action, next_obs)"}
+KIND_NAMES = {"state": "a PBRS potential", "action": "a PBA potential", "advice": "an advice reward"}
 
 
 def vectorized(fn: Callable) -> Callable:
@@ -129,7 +131,7 @@ def import_function(path: str, key: str = "scheme.potential") -> Callable:
 
 def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme.potential") -> Potential:
     """Import ``pkg.module:function`` (or ``pkg.module.function``) and check it takes the arguments
-    of a ``kind`` potential ("state" or "action") plus ``kwargs``; ``ConfigError`` naming ``key``."""
+    of a ``kind`` potential ("state", "action" or "advice") plus ``kwargs``; ``ConfigError`` naming ``key``."""
     kwargs = dict(kwargs or {})
     fn = import_function(path, key)
     expected = SIGNATURES[kind]
@@ -139,8 +141,7 @@ def resolve(path: str, kind: str, kwargs: dict | None = None, key: str = "scheme
     except TypeError as exc:
         extra = f" with keyword arguments {sorted(kwargs)}" if kwargs else ""
         raise ConfigError(f"{key}={path} has signature {inspect.signature(fn)}, which cannot be called as "
-                          f"{expected}{extra} ({exc}); a {'PBRS' if kind == 'state' else 'PBA'} potential "
-                          f"takes {expected}") from None
+                          f"{expected}{extra} ({exc}); {KIND_NAMES[kind]} takes {expected}") from None
     except ValueError:  # builtins without a signature: trust them
         pass
     return Potential(path=path, kind=kind, fn=fn, kwargs=tuple(sorted(kwargs.items())), key=key)
@@ -169,40 +170,23 @@ def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict
 @dataclass(frozen=True)
 class AdviceReward:
     """A resolved advice reward R'(obs, action, next_obs) -> float (``scheme.advice_reward``), the
-    arbitrary reward DPBA and PIES turn into a learned potential."""
+    arbitrary reward DPBA and PIES turn into a learned potential: a ``Potential`` of kind "advice"
+    (its checks: a finite scalar, or ``PotentialError`` naming it and where)."""
 
-    path: str
-    fn: Callable
+    potential: Potential
+
+    @property
+    def path(self) -> str:
+        return self.potential.path
 
     def __call__(self, obs, action, next_obs) -> float:
-        """R'(obs, action, next_obs) as a float; ``PotentialError`` unless a finite scalar."""
-        try:
-            value = self.fn(obs, action, next_obs)
-        except Exception as exc:
-            raise PotentialError(f"scheme.advice_reward={self.path} raised {type(exc).__name__}: {exc} when called "
-                                 f"as {ADVICE_SIGNATURE} with obs={obs!r}, action={action!r}, "
-                                 f"next_obs={next_obs!r}") from exc
-        try:
-            number = float(value)
-        except (TypeError, ValueError):
-            number = math.nan
-        if np.ndim(value) != 0 or not math.isfinite(number):
-            raise PotentialError(f"scheme.advice_reward={self.path} returned {value!r} at obs={obs!r}, "
-                                 f"action={action!r}, next_obs={next_obs!r}: it must return one finite float")
-        return number
+        """R'(obs, action, next_obs) as a float."""
+        return self.potential(obs, next_obs, action)
 
 
 def resolve_advice(path: str) -> AdviceReward:
     """Import ``scheme.advice_reward`` and check it can be called as (obs, action, next_obs)."""
-    fn = import_function(path, "scheme.advice_reward")
-    try:
-        inspect.signature(fn).bind(None, None, None)
-    except TypeError as exc:
-        raise ConfigError(f"scheme.advice_reward={path} has signature {inspect.signature(fn)}, which cannot be "
-                          f"called as {ADVICE_SIGNATURE} ({exc}); an advice reward takes {ADVICE_SIGNATURE}") from None
-    except ValueError:  # builtins without a signature: trust them
-        pass
-    return AdviceReward(path, fn)
+    return AdviceReward(resolve(path, "advice", key="scheme.advice_reward"))
 
 
 @dataclass(frozen=True)
@@ -255,7 +239,7 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
     name, path = scheme_cfg.name, scheme_cfg.get("potential")
     if name in ADVICE_SCHEMES and not scheme_cfg.get("advice_reward"):
         raise ConfigError(f"scheme.advice_reward=None is not allowed: scheme={name} needs an advice reward "
-                          f"{ADVICE_SIGNATURE} -> float; set scheme.advice_reward=pkg.module:function")
+                          f"{SIGNATURES['advice']} -> float; set scheme.advice_reward=pkg.module:function")
     if name not in ("none", *ADVICE_SCHEMES) and not path:
         kind = kind_of(name)
         raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: {_needs(name)} {SIGNATURES[kind]} -> float "

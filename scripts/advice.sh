@@ -20,15 +20,12 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 status=0
 
+. scripts/resume_copy.sh
 sweep() {  # sweep FOLDER OVERRIDES...: the sweep into $OUT/FOLDER, or with --check-resume on a copy of it
-  local dir=$1 copy out
+  local dir=$1
   shift
   if [ "$MODE" = --check-resume ]; then
-    copy="$WORK/$(echo "$dir" | tr / _)"
-    cp -r "$OUT/$dir" "$copy"
-    out=$(pba-bench -m "$@" hydra.sweep.dir="$copy" 2>&1 | grep -E "already complete|error|repairing" || true)
-    echo "== $OUT/$dir: $out"
-    echo "$out" | grep -q "launching 0$" || status=1
+    resume_copy "$OUT/$dir" "$@" || status=1
   else
     pba-bench -m $L "$@" hydra.sweep.dir="$OUT/$dir"
   fi

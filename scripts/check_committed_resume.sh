@@ -10,15 +10,9 @@ WORK=$(mktemp -d)
 trap 'rm -rf "$WORK"' EXIT
 SCHEMES="scheme=none,pbrs,ahead,back"
 status=0
+. scripts/resume_copy.sh
 resume() {  # resume SWEEP_FOLDER OVERRIDES...
-  local from=$1 copy
-  shift
-  copy="$WORK/$(echo "$from" | tr / _)"
-  cp -r "$from" "$copy"
-  echo "== $from"
-  out=$(pba-bench -m "$@" hydra.sweep.dir="$copy" 2>&1 | grep -E "already complete|error|repairing" || true)
-  echo "$out"
-  echo "$out" | grep -q "launching 0$" || status=1
+  resume_copy "$@" || status=1
 }
 resume outputs/paper/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-29 batch_size=60
 resume outputs/paper/mountain_car_cost1 env=mountain_car algo=ac_nn $SCHEMES seed=0-9 env.action_cost=1.0 batch_size=20

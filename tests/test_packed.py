@@ -58,6 +58,8 @@ def test_the_report_reads_a_packed_study_as_its_folders(study):
     assert list(got.run) == list(unpacked.run)  # runs keep their names under the study
     one = next(k for k in got.run if "episodes=4,scheme=back,seed=1" in k)
     assert len(collect([one]).runs) == 1  # a run inside a packed study, by its path
+    parent = collect([folder.parent]).runs.sort_values("run").reset_index(drop=True)  # a folder of studies
+    assert list(parent.run) == list(unpacked.run)
 
 
 def test_a_run_inside_a_packed_study_reruns_and_copies_out(study, tmp_path):

@@ -16,7 +16,7 @@ from pba_bench.envs import tabular
 from pba_bench.envs.gym_env import GymConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.trainers import run as run_
-from pba_bench.trainers import td_control, td_equivalence
+from pba_bench.trainers import td_control, td_equivalence, traces
 
 EX = "pba_bench.examples.advice_grids"
 TOY = GymConfig(id="pba_bench/AdviceToy-v0")
@@ -234,7 +234,7 @@ def test_a_pair_that_is_not_equivalent_is_told_apart():
     run = run_.of(ENVS["gridworld_unaliased"], "none", TdControlConfig(name="sarsa"), 5, 50)
     shaped, plain = td_equivalence.pair(run, "ahead")
     back = replace(shaped, scheme=replace(shaped.scheme, name="back"))
-    out = td_equivalence.compare(td_control.train_run(back, record=True), td_control.train_run(plain, record=True))
+    out = traces.compare(td_control.train_run(back, record=True), td_control.train_run(plain, record=True))
     assert not out["actions_agree"] or out["first_gap_step"] is not None
 
 
@@ -245,14 +245,14 @@ def test_a_learned_potential_breaks_the_look_ahead_equivalence_at_its_first_chan
     dynamic = td_control.train_run(run_.of(TOY, advice_scheme("dpba", acts_on="q_plus_phi", advice_lr=0.3), algo, 3, 30),
                                    record=True)
     plain = td_control.train_run(run_.of(TOY, "none", algo, 3, 30), record=True)
-    out = td_equivalence.compare(dynamic, plain)
+    out = traces.compare(dynamic, plain)
     first_change = int(np.flatnonzero(dynamic.params["trace_dphi"] != 0)[0])
     assert out["first_gap_step"] == first_change
     assert out["steps_compared"] > first_change and not out["actions_agree"]
     # with an advice reward that is always 0, Phi stays 0 and the two agree to the bit
-    silent = potentials.Scheme("dpba", advice=potentials.AdviceReward("zero", lambda obs, action, next_obs: 0.0),
-                               acts_on="q_plus_phi")
-    calm = td_equivalence.compare(td_control.train_run(run_.of(TOY, silent, algo, 3, 30), record=True), plain)
+    zero = potentials.Potential("zero", "advice", lambda obs, action, next_obs: 0.0, key="")
+    silent = potentials.Scheme("dpba", advice=potentials.AdviceReward(zero), acts_on="q_plus_phi")
+    calm = traces.compare(td_control.train_run(run_.of(TOY, silent, algo, 3, 30), record=True), plain)
     assert calm["actions_agree"] and calm["max_abs_delta_q_gap"] == 0.0
 
 

@@ -10,6 +10,8 @@ import dataclasses
 import functools
 import json
 
+import numpy as np
+
 from pba_bench.envs import gym_env, mountain_car, puddle_jump, tabular
 from pba_bench.envs.spec import EnvSpec
 from pba_bench.errors import ConfigError
@@ -66,6 +68,17 @@ def potential_tables(env_cfg, potential, model) -> tuple:
     if env_spec.tabulate is not None:
         return env_spec.tabulate(potential, env_cfg)
     return tabular.potential_tables(potential, model)
+
+
+def observation_table(env_cfg, potential, model) -> tuple[np.ndarray, bool]:
+    """A potential per observation, from ``potential_tables`` over a tabular model's states: (n_obs,)
+    for a state potential, (n_obs, n_actions) for an action one; and whether the states that share
+    an observation (the aliased gridworld's two) share its values, as a table over observations needs."""
+    phi_s, phi_sa = potential_tables(env_cfg, potential, model)
+    table = phi_s if potential.kind == "state" else phi_sa
+    per_obs = np.zeros((model.n_obs, *table.shape[1:]))
+    per_obs[model.obs_of] = table
+    return per_obs, bool(np.array_equal(per_obs[model.obs_of], table))
 
 
 def describe(env_cfg) -> str:

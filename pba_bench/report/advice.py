@@ -22,7 +22,7 @@ import numpy as np
 import pandas as pd
 
 import pba_bench  # noqa: F401  (registers the advice envs)
-from pba_bench import exact, packed
+from pba_bench import exact
 from pba_bench.envs import tabular
 from pba_bench.report import stats, tables
 from pba_bench.report.collect import collect
@@ -54,16 +54,11 @@ def optimal_start_actions(env_id: str, gamma: float) -> frozenset[int]:
     return frozenset(int(a) for a in np.flatnonzero(q >= q.max() - 1e-9))
 
 
-def studies(dirs: list[Path]) -> list[Path]:
-    """``dirs`` and every packed study (a folder with a ``runs.zip``) below them: what ``collect`` reads."""
-    return [*dirs, *sorted(p.parent for d in dirs for p in Path(d).rglob(packed.ARCHIVE) if p.parent != Path(d))]
-
-
 def per_run(dirs: list[Path]) -> tuple[pd.DataFrame, dict]:
     """The runs under ``dirs`` (packed studies below them included) with learner, advice, whether the
     final greedy start action is optimal, and the mean steps over the last ``LAST`` episodes; and
     their curves."""
-    col = collect(studies(dirs))
+    col = collect(dirs)
     runs = col.runs[col.runs["run"].isin(col.curves)].copy()
     runs["learner"] = runs.apply(learner, axis=1)
     runs["advice"] = runs.apply(advice, axis=1)

@@ -55,7 +55,8 @@ def run_dirs(top: Path) -> list[Path]:
 
 
 def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collection:
-    """Every complete training run (a folder with ``summary.json`` and ``config.yaml``) under ``dirs``.
+    """Every complete training run (a folder with ``summary.json`` and ``config.yaml``) under ``dirs``,
+    the runs of packed studies (``runs.zip``) among them or below them included.
 
     Unreadable files are skipped and named in ``problems``; a run whose ``curve.csv`` is corrupt
     keeps its summary row but has no curve. ``seeds=(lo, hi)`` keeps only runs with lo <= seed <= hi.
@@ -69,6 +70,10 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
                 problems.append(f"{top}: not a folder")
                 continue
             _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds)
+            # and so do the packed studies below a folder of studies (on disk: no archive nests in another)
+            for archive in sorted(Path(folder).rglob(packed.ARCHIVE)) if Path(folder) == Path(top) else ():
+                with packed.readable(archive.parent) as study:
+                    _collect_folder(archive.parent, study, rows, curves, problems, versions, seeds)
     for algo, seen in sorted(versions.items()):
         if len(seen) > 1:
             problems.append(f"runs of algo={algo} were computed with numerics versions {sorted(seen)}: "

@@ -26,6 +26,7 @@ from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
 from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers import run as run_
+from pba_bench.trainers import traces
 from pba_bench.trainers.episodes import Progress
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
@@ -86,11 +87,7 @@ def _state_potential(scheme: potentials.Scheme, env) -> potentials.Potential:
 
 def _observation_table(env, env_spec, scheme: potentials.Scheme) -> tuple[np.ndarray, bool]:
     """(phi_PBRS per observation, whether the states that share an observation share their potential)."""
-    model = env_spec.tabular_model(env)
-    phi_s, _ = registry.potential_tables(env, _state_potential(scheme, env), model)
-    phi_obs = np.zeros(model.n_obs)
-    phi_obs[model.obs_of] = phi_s
-    return phi_obs, bool(np.array_equal(phi_obs[model.obs_of], phi_s))
+    return registry.observation_table(env, _state_potential(scheme, env), env_spec.tabular_model(env))
 
 
 def check_q_init(cfg) -> None:
@@ -245,29 +242,18 @@ def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
     shaped = train(env, pbrs, zero, seed, episodes, terminal_potential=terminal_potential, record=True)
     unshaped = potentials.Scheme("none", pbrs.potential)  # its potential only initialises Q0 + phi
     plain = train(env, unshaped, init, seed, episodes, record=True)
-    a, b = shaped.params, plain.params
-    n = min(len(a["trace_obs"]), len(b["trace_obs"]))
-    same = (a["trace_obs"][:n] == b["trace_obs"][:n]) & (a["trace_action"][:n] == b["trace_action"][:n])
-    agree = bool(same.all()) and len(a["trace_obs"]) == len(b["trace_obs"])
-    common = n if same.all() else int(np.argmin(same))
-    entry = a["trace_obs"][:common] * a["Q"].shape[1] + a["trace_action"][:common]
-    diff = a["trace_dq"][:common] - b["trace_dq"][:common]
-    # Running per-entry sums of the update differences = (Delta Q_k - Delta Q'_k) at the entry touched.
-    order = np.argsort(entry, kind="stable")
-    sums = np.cumsum(diff[order])
-    starts = np.r_[0, np.flatnonzero(np.diff(entry[order])) + 1]
-    offsets = np.repeat(np.r_[0.0, sums[starts[1:] - 1]], np.diff(np.r_[starts, common]))
-    max_gap = float(np.abs(sums - offsets).max()) if common else 0.0
+    same = traces.compare(shaped, plain)
     phi_obs = observation_potential(env, unshaped)
-    scale = float(np.abs(b["Q"]).max())
+    scale = float(np.abs(plain.params["Q"]).max())
     terminals = int(shaped.curve["reached_goal"].sum())
+    gap_final = float(np.abs(plain.params["Q"] - shaped.params["Q"] - phi_obs[:, None]).max())
     return {
-        "max_abs_delta_q_gap": max_gap,
-        "max_abs_q_gap_final": float(np.abs(b["Q"] - a["Q"] - phi_obs[:, None]).max()),
-        "relative_q_gap_final": float(np.abs(b["Q"] - a["Q"] - phi_obs[:, None]).max() / scale),
-        "actions_agree": agree,
-        "steps_compared": common,
-        "first_disagreement": None if agree else common,
+        "max_abs_delta_q_gap": same["max_abs_delta_q_gap"],
+        "max_abs_q_gap_final": gap_final,
+        "relative_q_gap_final": gap_final / scale,
+        "actions_agree": same["actions_agree"],
+        "steps_compared": same["steps_compared"],
+        "first_disagreement": same["first_disagreement"],
         "terminal_transitions": terminals,
         "terminal_potential": terminal_potential,
     }

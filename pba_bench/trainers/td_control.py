@@ -145,11 +145,18 @@ def td_code(scheme):
 
 
 @numba.njit(cache=True)
-def _act(T, s, o, scheme, weight, rule, eps, rng, vals, probs):
+def _acting_at(T, s, o, scheme, weight, vals):
+    """vals[0, :] = the acting values at state s, observed as o: Q + phi(s, .) for ``ahead``, else
+    Q + weight * Phi (``acting_weight``)."""
     if scheme == AHEAD:
         acting_values(T.Q, o, T.phi_sa, s, 1.0, vals)
     else:
         acting_values(T.Q, o, T.Phi, o, weight, vals)
+
+
+@numba.njit(cache=True)
+def _act(T, s, o, scheme, weight, rule, eps, rng, vals, probs):
+    _acting_at(T, s, o, scheme, weight, vals)
     return choose(vals, rule.exploration, eps, rule.temperature, rng, probs)
 
 
@@ -231,11 +238,7 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
 @numba.njit(cache=True)
 def _greedy_at(T, s, o, R, ep, vals):
     """The first argmax of the acting values at state s (observed as o) for episode ``ep``."""
-    xi = episode_rates(R, ep)[1]
-    if R.scheme == AHEAD:
-        acting_values(T.Q, o, T.phi_sa, s, 1.0, vals)
-    else:
-        acting_values(T.Q, o, T.Phi, o, acting_weight(R.scheme, R.corrected, xi), vals)
+    _acting_at(T, s, o, R.scheme, acting_weight(R.scheme, R.corrected, episode_rates(R, ep)[1]), vals)
     return first_argmax(vals)
 
 
@@ -254,11 +257,8 @@ def observation_tables(env, scheme: potentials.Scheme, q_init: str, model) -> tu
     kind = {"potential": "state", "action_potential": "action"}.get(q_init)
     if kind is None:
         return None, True
-    phi_s, phi_sa = registry.potential_tables(env, scheme.init_potential(kind), model)
-    table = phi_s[:, None] if kind == "state" else phi_sa
-    per_obs = np.zeros((model.n_obs, table.shape[1]))
-    per_obs[model.obs_of] = table
-    consistent = bool(np.array_equal(per_obs[model.obs_of], table))
+    per_obs, consistent = registry.observation_table(env, scheme.init_potential(kind), model)
+    per_obs = per_obs[:, None] if kind == "state" else per_obs
     return np.broadcast_to(per_obs, (model.n_obs, model.n_actions)).copy(), consistent
 
 
