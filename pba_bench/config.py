@@ -11,6 +11,7 @@ existed: recorded configs that lack it are read with that default (``build.upgra
 
 from __future__ import annotations
 
+import importlib.util
 import math
 from dataclasses import dataclass, field
 from typing import Any
@@ -106,6 +107,7 @@ class ExternalConfig:
 
 TASKS = ("train", "soft_q_equivalence", "wiewiora_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
+LOGGERS = ("none", "tensorboard")  # logger=: where per-episode scalars go besides the CSVs
 ACTOR_UPDATES = ("softmax", "taken_action")
 ACTS_ON = ("q", "q_plus_phi")  # scheme.acts_on: DPBA uncorrected | corrected
 EXPLORATIONS = ("epsilon_greedy", "boltzmann")  # algo.exploration of q_learning and sarsa
@@ -132,6 +134,10 @@ class Config:
     setting: str = "paper_text"  # set by conf/setting/*: paper_text | authors_code (recorded, for reports)
     eval_every: int = 0  # evaluation episodes after every this many training episodes and the last (0: none)
     eval_episodes: int = 10  # episodes per evaluation point, greedy / mean action (eval.csv)
+    # What a run leaves beside its record (never part of its identity: sweep.NON_RESULT_KEYS).
+    save_policy: bool = True  # the final policy (policy.npz, or SB3's model.zip) for pba-bench-eval
+    save_every: int = 0  # > 0: also a policy snapshot every this many episodes (snapshots/<episode>/)
+    logger: str = "none"  # none | tensorboard: every curve and diagnostics column as TensorBoard scalars
 
 
 def register_configs() -> None:
@@ -199,6 +205,11 @@ def validate(cfg: DictConfig) -> None:
     require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
     require(cfg.eval_every >= 0, "eval_every", cfg.eval_every, "an integer >= 0 (0: no evaluation episodes)")
     require(cfg.eval_episodes >= 1, "eval_episodes", cfg.eval_episodes, "an integer >= 1")
+    require(cfg.save_every >= 0, "save_every", cfg.save_every, "an integer >= 0 (0: no snapshots)")
+    require(cfg.save_every == 0 or cfg.save_policy, "save_every", cfg.save_every, "0 with save_policy=false")
+    require(cfg.logger in LOGGERS, "logger", cfg.logger, f"one of {list(LOGGERS)}")
+    require(cfg.logger != "tensorboard" or importlib.util.find_spec("tensorboard") is not None, "logger", cfg.logger,
+            "it needs TensorBoard: pip install -e \".[inspect]\"")
     require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
     require(finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")

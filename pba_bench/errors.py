@@ -40,3 +40,7 @@ class JobFailedError(PbaBenchError):
 
 class LearnerError(PbaBenchError):
     """A user's learner (``algo=external``) broke its contract: the message names what it returned."""
+
+
+class EvalError(PbaBenchError):
+    """A run ``pba-bench-eval`` cannot play: no saved policy, not a training run, not a grid for a policy map."""

@@ -24,6 +24,7 @@ CURVE = "curve.csv"
 SUMMARY = "summary.json"
 CONFIG = "config.yaml"
 EVAL = "eval.csv"  # evaluation points (pba_bench.trainers.evaluation), only when eval_every > 0
+DIAGNOSTICS = "diagnostics.csv"  # per-episode means of the updates' quantities; not part of completeness
 # Left by scripts/write_manifest.py where it removed a run's curve on purpose (committed results
 # keep some sweeps' summaries only): such a run is complete without its curve.
 PRUNED = "curve.pruned"
@@ -31,13 +32,16 @@ PRUNED_TEXT = ("curve.csv of this run was removed on purpose by scripts/write_ma
                "the summaries of this sweep only); summary.json holds its statistics\n")
 
 
-def write_atomic(path: Path, text: str) -> None:
-    """Write ``text`` to ``path`` through a temp file in the same folder and a rename."""
+def write_atomic(path: Path, text: str | bytes) -> None:
+    """Write ``text`` (or bytes) to ``path`` through a temp file in the same folder and a rename."""
     path = Path(path)
     tmp = path.with_name(f".{path.name}.{os.getpid()}.tmp")
     try:
-        with open(tmp, "w", newline="") as f:
-            f.write(text)
+        if isinstance(text, bytes):
+            tmp.write_bytes(text)
+        else:
+            with open(tmp, "w", newline="") as f:
+                f.write(text)
         os.replace(tmp, path)
     except BaseException:
         Path(tmp).unlink(missing_ok=True)

@@ -9,8 +9,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from pba_bench import build, config, files, metrics, sweep
+from pba_bench import build, config, files, metrics, sweep, tensorboard_log
 from pba_bench.envs import registry
+from pba_bench.trainers import saved
 from pba_bench.trainers.run import Run
 from pba_bench.trainers.result import RunResult
 
@@ -27,18 +28,25 @@ def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
     stale temp files, the resolved config written."""
     run_dir = Path(run_dir)
     run_dir.mkdir(parents=True, exist_ok=True)
-    for name in (files.SUMMARY, files.CURVE, files.CONFIG, files.EVAL):
+    for name in (files.SUMMARY, files.CURVE, files.CONFIG, files.EVAL, files.DIAGNOSTICS):
         if (run_dir / name).is_dir():
             shutil.rmtree(run_dir / name)
     (run_dir / files.SUMMARY).unlink(missing_ok=True)
-    (run_dir / files.EVAL).unlink(missing_ok=True)  # a run without evaluation must not keep an old one
+    # What a retrain may not write again must not survive from an old run: evaluation points,
+    # diagnostics, a saved policy, TensorBoard events.
+    (run_dir / files.EVAL).unlink(missing_ok=True)
+    (run_dir / files.DIAGNOSTICS).unlink(missing_ok=True)
+    saved.remove(run_dir)
+    tensorboard_log.remove(run_dir)
     files.remove_stale_temporaries(run_dir)
     files.write_atomic(run_dir / files.CONFIG, build.record_text(cfg))
     return run_dir
 
 
 def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timing: dict | None = None) -> dict:
-    """Write the curve and ``eval.csv`` (with evaluation), then the summary (last: it marks the run complete)."""
+    """Write the curve, ``eval.csv`` (with evaluation), ``diagnostics.csv``, the saved policy
+    (``save_policy``), TensorBoard events (``logger=tensorboard``), then the summary (last: it marks
+    the run complete; the files before it other than the curve are not part of completeness)."""
     files.write_atomic(run_dir / files.CURVE, files.curve_csv_text(result.curve))
     evaluated = {}
     if result.evaluation is not None:
@@ -47,6 +55,14 @@ def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timin
     # Curve columns a learner adds (a user's learner's own keys): recorded, so that the completeness
     # check of a resumed sweep expects them.
     extra = {"extra_columns": list(result.extra_columns)} if result.extra_columns else {}
+    if result.diverged_at is not None:
+        extra["diverged_at"] = result.diverged_at
+    if result.diagnostics:
+        files.write_atomic(run_dir / files.DIAGNOSTICS, files.curve_csv_text(result.diagnostics))
+    if run.config.get("save_policy", True):
+        saved.write(run_dir, result)
+    if run.config.get("logger", "none") == "tensorboard":
+        tensorboard_log.write(run_dir, run, result)
     summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result)), **evaluated,
                **extra, "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
                                    **(extra_timing or {})}}

@@ -209,7 +209,7 @@ def train_batch(env, members: list[Member], episodes: int,
                                      torch.where(sel, t_c, target))
         per_agent = delta * values[:, 0] + target * logp
         # A non-finite loss term marks the agent diverged; its update is never applied.
-        book.diverge(active & ~torch.isfinite(per_agent.detach()).numpy())
+        book.diverge(active & ~torch.isfinite(per_agent.detach()).numpy(), envs.elapsed)
         live = torch.from_numpy(active)
         loss = -torch.where(live, per_agent, torch.zeros_like(per_agent)).sum()
         params.zero_grad()

@@ -22,7 +22,8 @@ import platform
 import subprocess
 from pathlib import Path
 
-from pba_bench import files, packed
+from pba_bench import files, packed, tensorboard_log
+from pba_bench.trainers import saved
 from pba_bench.machine import cpu_model
 
 PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf", "numba", "scipy",
@@ -36,6 +37,8 @@ def main() -> None:
     parser.add_argument("--command", required=True)
     parser.add_argument("--keep-curves", nargs="*", default=None,
                         help="sweep folders (relative to OUT) whose curve.csv are kept (default: all)")
+    parser.add_argument("--keep-policies", action="store_true",
+                        help="keep the runs' saved policies, snapshots and TensorBoard events (default: removed)")
     parser.add_argument("--pack", nargs="*", default=[],
                         help="sweep folders (relative to OUT) stored as one archive of their runs (runs.zip)")
     args = parser.parse_args()
@@ -72,6 +75,10 @@ def main() -> None:
         curve.unlink()
     for spec in out.rglob(".batches/*.yaml"):
         spec.unlink()
+    if not args.keep_policies:  # a committed study keeps its records, not its agents (docs/inspecting.md)
+        for config in out.rglob(files.CONFIG):
+            saved.remove(config.parent)
+            tensorboard_log.remove(config.parent)
     lines = [
         f"command: {args.command}",
         f"git_commit: {commit}{' (with uncommitted changes)' if dirty else ''}",

@@ -33,6 +33,9 @@ def test_batched_trainer_equals_plain_gymnasium_loop(env, scheme, seed, episodes
     assert batched.env_steps >= 2 * env.max_episode_steps - 2
     for key in ("env_return", "shaped_return", "max_position", "mean_abs_action"):
         assert np.allclose(batched.curve[key], plain.curve[key], rtol=0, atol=1e-12), key
+    assert batched.diagnostics.keys() == plain.diagnostics.keys()
+    for key in batched.diagnostics:  # fused vs torch autograd: sums in other orders, float64
+        assert np.allclose(batched.diagnostics[key], plain.diagnostics[key], rtol=1e-8, atol=1e-10), key
     if scheme == "back" and env is ENV:  # seed 3 ends episodes both ways: at the goal and at the time limit
         assert batched.curve["reached_goal"].any() and 999 in batched.curve["length"]
 

@@ -7,7 +7,7 @@ from pba_bench import metrics, potentials
 from pba_bench.config import AcTabularConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
-from pba_bench.trainers import ac_tabular
+from pba_bench.trainers import ac_tabular, diagnostics
 
 UP, DOWN, LEFT, RIGHT, JUMP = range(5)
 TRAINERS = [ac_tabular.train, ac_tabular.train_reference]
@@ -71,6 +71,9 @@ def test_compiled_equals_reference(scheme, alias):
         assert np.array_equal(fast.curve[key], ref.curve[key]), key
     assert np.array_equal(fast.params["theta"], ref.params["theta"])
     assert np.array_equal(fast.params["V"], ref.params["V"])
+    assert fast.diagnostics.keys() == ref.diagnostics.keys() == set(diagnostics.TABULAR)
+    for key in fast.diagnostics:
+        assert np.array_equal(fast.diagnostics[key], ref.diagnostics[key]), key
 
 
 def test_same_seed_same_curve_and_different_seed_differs():

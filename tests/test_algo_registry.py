@@ -120,7 +120,7 @@ def test_the_greedy_policy_of_the_final_parameters_is_what_the_last_evaluation_p
     assert np.isclose(again["return"].mean(), result.evaluation["return_mean"][-1], rtol=0, atol=0)
 
 
-def test_algos_without_a_greedy_policy_are_the_ones_whose_result_keeps_no_parameters():
-    assert {n for n, s in algos.ALGOS.items() if s.greedy is None} == {"sb3_a2c", "sb3_ppo", "sb3_dqn", "external"}
+def test_algos_without_a_greedy_policy_are_the_ones_that_save_no_policy():
+    assert {n for n, s in algos.ALGOS.items() if s.greedy is None} == {"external"}
     required = {n for n, s in algos.ALGOS.items() if any(f.default == "???" for f in dataclasses.fields(s.schema))}
     assert set(ALGO_NEEDS) == required == {"external"}  # the generic tests give it the shipped example

@@ -16,8 +16,9 @@ HEAVY = ("torch", "numba", "gymnasium", "pandas", "scipy", "matplotlib", "stable
 
 # Layers, top to bottom (ARCHITECTURE.md); an import may only point to its own layer or below.
 LAYERS = [
-    ("entry", ("pba_bench.cli", "pba_bench.rerun", "pba_bench.sweeper", "pba_bench.report", "hydra_plugins")),
-    ("run", ("pba_bench.runner", "pba_bench.sweep")),
+    ("entry", ("pba_bench.cli", "pba_bench.rerun", "pba_bench.evaluate", "pba_bench.sweeper", "pba_bench.report",
+               "hydra_plugins")),
+    ("run", ("pba_bench.runner", "pba_bench.sweep", "pba_bench.tensorboard_log")),
     ("build", ("pba_bench.build",)),
     ("trainers", ("pba_bench.trainers",)),
     ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples",

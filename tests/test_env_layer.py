@@ -110,6 +110,7 @@ def test_compiled_soft_q_replays_the_plain_loop_over_gymnasium_bit_for_bit(env_i
     fast, plain = soft_q.train(env, sch, algo, 5, 30), soft_q.train_reference(env, sch, algo, 5, 30)
     assert files.curve_csv_text(fast.curve) == files.curve_csv_text(plain.curve)
     assert np.array_equal(fast.params["Q"], plain.params["Q"])
+    assert all(np.array_equal(fast.diagnostics[k], plain.diagnostics[k]) for k in fast.diagnostics)
 
 
 def test_other_finite_envs_train_with_the_plain_loop(monkeypatch):

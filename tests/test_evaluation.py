@@ -46,7 +46,7 @@ def test_ac_nn_training_is_the_same_bytes_with_evaluation_on_and_off(scheme):
                            evaluation=evaluation.Plan(3, 4))
     for a, b in zip(off, on):
         assert _curve_bytes(a) == _curve_bytes(b)
-        assert a.params["flat"].tobytes() == b.params["flat"].tobytes()
+        assert all(a.params[k].tobytes() == b.params[k].tobytes() for k in ("actor", "critic"))
         assert a.evaluation is None
         assert b.evaluation["episode"].tolist() == [3, 6, 7]
         assert b.evaluation["env_steps"][-1] == b.env_steps
@@ -57,7 +57,7 @@ def test_the_last_evaluation_is_the_final_policy_run_on_the_evaluation_seeds():
     algo = AcNNConfig(lr_actor=1e-3, lr_critic=3e-3, hidden=[16])
     result = ac_nn.train(CARTPOLE, "pbrs", algo, 4, 5, evaluation=evaluation.Plan(5, 6))
     nets = ac_nn.FusedNets([ac_nn.init_networks(0, [16], "float32", 4, 2)], "float32")
-    nets.p[0] = result.params["flat"]
+    nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
     encode, _ = observation_encoder(CARTPOLE_SPACES[0])
     head = action_head(CARTPOLE_SPACES[1])
     again = evaluation.run_episodes(CARTPOLE, ac_nn.deterministic_policy(nets, 0, encode, head), 4, 6, head.for_env)

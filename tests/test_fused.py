@@ -68,12 +68,12 @@ def test_one_update_equals_torch_autograd_and_adam(head_name, scheme):
         action = rng.normal(size=(n, head.n)) if head.kind == "gaussian" else rng.integers(0, head.n, (n, 1)).astype(float)
         reward, term = rng.normal(size=n), np.array([False, step == 2, False])
         phis = [rng.normal(size=n) for _ in range(5)]
-        shaped, diverged = np.zeros(n), np.zeros(n, dtype=bool)
+        shaped, diverged, diag = np.zeros(n), np.zeros(n, dtype=bool), np.zeros((n, fused.DIAGNOSTICS))
         fused.update(fused.Params(p, m, v), nets.layout(head), fused.Transition(x, x2, action, reward, term, *phis),
                      fused.Agents(codes, gamma, lr_actor, lr_critic, np.ones(n, dtype=bool)),
                      fused.AdamStep(0.1, 0.999, 0.001, 1e-8, 1 / (1 - 0.9 ** step), math.sqrt(1 - 0.999 ** step)),
                      fused.Scratch(acts, acts2, np.zeros_like(acts), np.zeros(n, dtype=bool), g, spare, grad),
-                     shaped, diverged)
+                     shaped, diverged, diag)
         for i, (policy, value) in enumerate(pairs):
             xs = torch.tensor(np.stack([x[i], x2[i]]))
             vals = value(xs)[:, 0]
@@ -84,6 +84,9 @@ def test_one_update_equals_torch_autograd_and_adam(head_name, scheme):
             for opt in optimizers[i]:
                 opt.zero_grad()
             (-(delta * vals[0]) - target * logp).backward()
+            # the update's diagnostics, as torch computes them from the same step (before Adam moves anything)
+            want = ac_nn.step_diagnostics(head, policy(xs[0]), delta, vals[0], sh - reward[i], policy, value)
+            assert np.allclose(diag[i], want, rtol=1e-9, atol=1e-12), (step, i, diag[i], want)
             for opt in optimizers[i]:
                 opt.step()
             assert abs(float(sh) - shaped[i]) < 1e-12 and not diverged[i]
@@ -100,7 +103,7 @@ from pba_bench.trainers import ac_nn
 algo = AcNNConfig(lr_actor=1e-3)
 members = [ac_nn.Member(s, algo, i) for i, s in enumerate(["none", "pbrs", "ahead", "back"])]
 results = ac_nn.train_batch(MountainCarConfig(max_episode_steps=150), members, 3)
-print(json.dumps([[files.curve_csv_text(r.curve), r.params["flat"].tobytes().hex()] for r in results]))
+print(json.dumps([[files.curve_csv_text(r.curve), r.params["actor"].tobytes().hex() + r.params["critic"].tobytes().hex()] for r in results]))
 """
 
 

@@ -180,6 +180,9 @@ def test_compiled_loop_equals_the_plain_loop(env_key, learner, scheme):
         for column in fast.curve:
             assert np.array_equal(fast.curve[column], plain.curve[column]), (exploration, column)
         assert np.array_equal(fast.params["Q"], plain.params["Q"])
+        for column in fast.diagnostics:  # the same sums in the same order: equal to the bit
+            assert np.array_equal(fast.diagnostics[column], plain.diagnostics[column]), (exploration, column)
+        assert set(fast.diagnostics) == set(plain.diagnostics) and np.isfinite(fast.diagnostics["entropy"]).all()
         if scheme in ("dpba", "pies"):
             assert np.array_equal(fast.params["Phi"], plain.params["Phi"])
 

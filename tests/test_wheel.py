@@ -84,6 +84,11 @@ def test_the_console_scripts_run_from_the_wheel(wheel_venv, tmp_path):
     assert (tmp_path / "outputs/sweeps/w/convergence_table.md").is_file()
     report = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench-report"), "outputs/sweeps/w")
     assert report.returncode == 0, report.stderr
+    played = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench-eval"), "outputs/sweeps/w", "--episodes", "2",
+                  "--policy-map")  # the gridworld's saved policies, played and mapped
+    assert played.returncode == 0, played.stderr
+    assert played.stdout.count("2 episodes: return") == 2
+    assert len(list(tmp_path.glob("outputs/sweeps/w/*/policy_map.png"))) == 2
     helped = _run(wheel_venv, tmp_path, str(bin_ / "pba-bench"), "--help")
     assert helped.returncode == 0 and helped.stdout.startswith("usage: pba-bench"), helped.stderr
 

@@ -86,10 +86,11 @@ def reward_threshold(env_cfg) -> float | None:
     return None if value is None else float(value)
 
 
-def make(env_cfg) -> gym.Env:
-    """``gymnasium.make(id, max_episode_steps=..., **kwargs)``."""
+def make(env_cfg, render_mode: str | None = None) -> gym.Env:
+    """``gymnasium.make(id, max_episode_steps=..., **kwargs)`` (and ``render_mode`` when given)."""
     spec = registered(env_cfg.id)
-    return gym.make(spec.id, max_episode_steps=max_episode_steps(env_cfg), **_kwargs(env_cfg))
+    extra = {"render_mode": render_mode} if render_mode is not None else {}
+    return gym.make(spec.id, max_episode_steps=max_episode_steps(env_cfg), **_kwargs(env_cfg), **extra)
 
 
 def _key(env_cfg) -> str:

@@ -185,9 +185,9 @@ class ActionCost(gym.Wrapper):
         return obs, (100.0 if terminated else 0.0) - a ** 2 * self.cost, terminated, truncated, info
 
 
-def make(env_cfg) -> gym.Env:
+def make(env_cfg, render_mode: str | None = None) -> gym.Env:
     """``gymnasium.make("MountainCarContinuous-v0")`` with the config's time limit and action cost."""
-    env = gym.make(GYM_ID, max_episode_steps=env_cfg.max_episode_steps)
+    env = gym.make(GYM_ID, max_episode_steps=env_cfg.max_episode_steps, render_mode=render_mode)
     return env if env_cfg.action_cost == GYM_ACTION_COST else ActionCost(env, env_cfg.action_cost)
 
 

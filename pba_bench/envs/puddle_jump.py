@@ -28,7 +28,7 @@ import numpy as np
 from pba_bench import exact, metrics, potentials
 from pba_bench.config import require
 from pba_bench.envs import tabular
-from pba_bench.envs.spec import EnvSpec
+from pba_bench.envs.spec import EnvSpec, GridLayout
 
 PUDDLE_MODES = ("block", "restart")
 ALIASED_CELLS = ([8, 9], [9, 8])
@@ -219,12 +219,16 @@ class PuddleJumpEnv(gym.Env):
     (any cell but the goal and the puddle). Time limits come from gymnasium's ``TimeLimit``.
     """
 
-    metadata = {"render_modes": []}
+    metadata = {"render_modes": ["rgb_array"], "render_fps": 4}
 
     def __init__(self, p_jump: float = 0.2, alias: bool = True, puddle: str = "block",
-                 aliased_cell: tuple[int, int] = ALIASED_CELL, goal_reward: float = GOAL_STEP_REWARD):
+                 aliased_cell: tuple[int, int] = ALIASED_CELL, goal_reward: float = GOAL_STEP_REWARD,
+                 render_mode: str | None = None):
         if not 0.0 <= p_jump <= 1.0:
             raise ValueError(f"p_jump={p_jump} must lie in [0, 1]")
+        if render_mode not in (None, "rgb_array"):
+            raise ValueError(f"render_mode={render_mode!r} must be None or 'rgb_array'")
+        self.render_mode = render_mode
         self.p_jump = float(p_jump)
         self.layout = Layout(bool(alias), puddle, tuple(aliased_cell), float(goal_reward))
         self.alias = self.layout.alias
@@ -252,12 +256,62 @@ class PuddleJumpEnv(gym.Env):
         self._state = state_index(*start)
         return self._observe()
 
+    def render(self) -> np.ndarray | None:
+        """``rgb_array``: the grid (``picture``) with the agent's true cell (a dark square)."""
+        if self.render_mode != "rgb_array":
+            return None
+        return picture(self.layout, agent=cell(self._state))
+
     def step(self, action):
         next_state, reward, terminated = transition.py_func(self._state, int(action), self.np_random, self.p_jump,
                                                             self._target, self._random_jump, self.layout.goal_reward)
         self._state = int(next_state)
         obs, info = self._observe()
         return obs, float(reward), bool(terminated), False, info
+
+
+CELL_PX = 40  # a cell's side in rendered frames
+COLOURS = {"floor": (245, 245, 240), "puddle": (110, 160, 220), "start": (200, 200, 200), "goal": (120, 200, 120),
+           "aliased": (240, 170, 80), "agent": (40, 40, 40), "line": (180, 180, 180)}
+
+
+def grid(env_cfg) -> GridLayout:
+    """The gridworld as a ``GridLayout``: y up, the puddle row (no state: the agent never stands
+    in it), start, goal, and the two cells that share an observation when ``alias`` (each shows
+    the observation the agent sees there)."""
+    layout = _layout(env_cfg)
+    obs = layout.obs_of_state()
+    cells = np.array([[obs[state_index(x, y)] if y != PUDDLE_ROW else -1 for x in range(SIZE)] for y in range(SIZE)])
+    marks = {"puddle": tuple((x, PUDDLE_ROW) for x in range(SIZE)), "start": (START,), "goal": (GOAL,),
+             "aliased": (layout.aliased_cell, layout.observed_twin) if layout.alias else ()}
+    moves = ((0, 1), (0, -1), (-1, 0), (1, 0), None)  # up down left right; jump: a letter
+    return GridLayout(cells, marks, moves, ACTION_NAMES)
+
+
+def picture(layout: Layout, agent: tuple[int, int] | None = None) -> np.ndarray:
+    """An (H, W, 3) uint8 frame of the grid, y up: floor, the puddle row, start, goal, the aliased
+    pair (outlined when ``alias``), and the agent's cell as a dark inner square."""
+    px = CELL_PX
+    frame = np.empty((SIZE * px, SIZE * px, 3), np.uint8)
+    frame[:] = COLOURS["floor"]
+
+    def box(x, y, colour, inset=0):
+        top = (SIZE - 1 - y) * px  # row 0 of the image is the top: y = SIZE - 1
+        frame[top + inset:top + px - inset, x * px + inset:(x + 1) * px - inset] = colour
+
+    for x in range(SIZE):
+        box(x, PUDDLE_ROW, COLOURS["puddle"])
+    box(*START, COLOURS["start"])
+    box(*GOAL, COLOURS["goal"])
+    if layout.alias:
+        for c in (layout.aliased_cell, layout.observed_twin):
+            box(*c, COLOURS["aliased"])
+            box(*c, COLOURS["floor"], inset=4)
+    frame[::px, :] = COLOURS["line"]
+    frame[:, ::px] = COLOURS["line"]
+    if agent is not None:
+        box(*agent, COLOURS["agent"], inset=px // 4)
+    return frame
 
 
 @functools.lru_cache(maxsize=256)  # a sweep probes, then trains, many runs of one potential
@@ -324,10 +378,10 @@ def _layout(env_cfg) -> Layout:
     return Layout.of(env_cfg)
 
 
-def make(env_cfg) -> gym.Env:
+def make(env_cfg, render_mode: str | None = None) -> gym.Env:
     """``gymnasium.make("pba_bench/PuddleJump-v0")`` with the config's options and time limit."""
     return gym.make("pba_bench/PuddleJump-v0", p_jump=env_cfg.p_jump, max_episode_steps=env_cfg.max_episode_steps,
-                    **_layout(env_cfg).env_kwargs())
+                    render_mode=render_mode, **_layout(env_cfg).env_kwargs())
 
 
 def optimal_return(env_cfg) -> float | None:
@@ -408,4 +462,4 @@ def exact_analysis(env_cfg) -> dict:
 
 SPEC = EnvSpec(name="puddle_jump", schema=PuddleJumpConfig, make=make, convergence=convergence, validate=validate,
                tabular_model=lambda env_cfg: outcome_model(float(env_cfg.p_jump), _layout(env_cfg)),
-               tabulate=tabulate, probe=tabulate, exact_analysis=exact_analysis, first_advice_action=UP)
+               tabulate=tabulate, probe=tabulate, exact_analysis=exact_analysis, first_advice_action=UP, grid=grid)

@@ -34,6 +34,19 @@ class NoStats:
         return ()
 
 
+@dataclass(frozen=True)
+class GridLayout:
+    """A finite env drawn as a grid (``pba-bench-eval --policy-map``): ``obs_of_cell[y, x]`` the
+    observation index the agent sees in cell (x, y) (-1: no state there); ``marks`` cells by what
+    they are ("puddle", "start", "goal", "aliased" ...); ``moves[a]`` the (dx, dy) arrow of action
+    a, or None for an action drawn as its name's initial (the gridworld's jump); ``action_names``."""
+
+    obs_of_cell: np.ndarray
+    marks: dict[str, tuple[tuple[int, int], ...]]
+    moves: tuple[tuple[int, int] | None, ...]
+    action_names: tuple[str, ...]
+
+
 def no_checks(cfg) -> None:
     """An env without keys of its own to check."""
 
@@ -42,8 +55,9 @@ def no_checks(cfg) -> None:
 class EnvSpec:
     """An env's contract. Required: ``name``, ``schema``, ``make``, ``convergence``.
 
-    - ``make(env_cfg) -> gymnasium.Env`` with the config's time limit (the plain loops, SB3, the
-      generic batched trainer, and the env's spaces);
+    - ``make(env_cfg, render_mode=None) -> gymnasium.Env`` with the config's time limit (the plain
+      loops, SB3, the generic batched trainer, the env's spaces; ``render_mode="rgb_array"`` for
+      ``pba-bench-eval --video``);
     - ``convergence(env_cfg, curve) -> dict`` with ``converged`` (True, False, or None when the env
       has no rule) and ``episodes_to_converge``, plus any fields of the rule (``j_star`` ...);
     - ``validate(cfg)``: ``ConfigError`` for the env's own keys and env-dependent combinations;
@@ -62,7 +76,8 @@ class EnvSpec:
       takes for phi(s_-1, a_-1) (the gridworld's up); None: the option is not offered;
     - ``termination_is_success``: an episode ends by termination only at the goal (the paper's
       envs), so ``reached_goal`` (terminated) reads as success; False: it may be failure
-      (CartPole's pole falls, FrozenLake's holes).
+      (CartPole's pole falls, FrozenLake's holes);
+    - ``grid(env_cfg) -> GridLayout``: the env as a grid, for policy maps; None: not a grid.
     """
 
     name: str
@@ -79,3 +94,4 @@ class EnvSpec:
     exact_analysis: Callable[[Any], dict] | None = None
     first_advice_action: int | None = None
     termination_is_success: bool = True
+    grid: Callable[[Any], GridLayout] | None = None

@@ -41,7 +41,7 @@ def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None
         written.append(out_dir / name)
 
     varying = {}
-    conv_md, conv_csv, comp_md, comp_csv, panels, titles, pj = [], [], [], [], {}, {}, []
+    conv_md, conv_csv, comp_md, comp_csv, panels, titles, pj, diag_panels = [], [], [], [], {}, {}, [], {}
     envs = sorted(col.runs["env.name"].unique())
     if len(envs) > 1:
         col.problems.append(f"runs of {len(envs)} envs ({', '.join(envs)}): each is reported on its own")
@@ -62,6 +62,9 @@ def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None
         bands = figures.curve_bands(runs, col.curves, keys)
         if not bands.empty:
             panels[env], titles[env] = bands.assign(**{"env.name": env}), title
+        medians = figures.diagnostic_medians(runs, col.diagnostics, keys)
+        if not medians.empty:
+            diag_panels[env], titles[env] = medians.assign(**{"env.name": env}), title
         for x_key in figures.SWEEP_AXES:
             if x_key in keys:
                 pj.append((env, x_key, figures.sweep_points(runs, keys, x_key), title))
@@ -80,6 +83,10 @@ def report(dirs: list[Path], out_dir: Path, seeds: tuple[int, int] | None = None
         save("curves.csv", pd.concat(panels.values(), ignore_index=True).to_csv(index=False, lineterminator="\n"))
         figures.plot_curves(panels, titles, out_dir / "curves.png")
         written.append(out_dir / "curves.png")
+    if diag_panels:
+        save("diagnostics_medians.csv", pd.concat(diag_panels.values(), ignore_index=True).to_csv(index=False, lineterminator="\n"))
+        figures.plot_diagnostics(diag_panels, titles, out_dir / "diagnostics.png")
+        written.append(out_dir / "diagnostics.png")
     for env, x_key, points, title in pj:
         stem = x_key.split(".")[-1] + ("" if len({e for e, *_ in pj}) == 1 else f"_{env}")
         save(f"{stem}.csv", points.to_csv(index=False, lineterminator="\n"))

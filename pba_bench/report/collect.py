@@ -19,11 +19,13 @@ NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
 
 @dataclass
 class Collection:
-    """Complete training runs: ``runs`` (one row per run: config keys + summary) and their curves."""
+    """Complete training runs: ``runs`` (one row per run: config keys + summary), their curves and,
+    where a run has one, its ``diagnostics.csv`` (not part of a record: committed runs have none)."""
 
     runs: pd.DataFrame
     curves: dict[str, pd.DataFrame]
     problems: list[str] = field(default_factory=list)
+    diagnostics: dict[str, pd.DataFrame] = field(default_factory=dict)
 
 
 def group_keys(runs: pd.DataFrame) -> list[str]:
@@ -62,18 +64,18 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
     keeps its summary row but has no curve. ``seeds=(lo, hi)`` keeps only runs with lo <= seed <= hi.
     Raises ``NoRunsError`` if nothing is left.
     """
-    rows, curves, problems = [], {}, []
+    rows, curves, problems, diagnostics = [], {}, [], {}
     versions: dict[str, set] = {}  # algo -> numerics versions seen
     for top in dirs:
         with packed.readable(top) as folder:  # a packed study reads as the folders it holds
             if not folder.is_dir():
                 problems.append(f"{top}: not a folder")
                 continue
-            _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds)
+            _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds, diagnostics)
             # and so do the packed studies below a folder of studies (on disk: no archive nests in another)
             for archive in sorted(Path(folder).rglob(packed.ARCHIVE)) if Path(folder) == Path(top) else ():
                 with packed.readable(archive.parent) as study:
-                    _collect_folder(archive.parent, study, rows, curves, problems, versions, seeds)
+                    _collect_folder(archive.parent, study, rows, curves, problems, versions, seeds, diagnostics)
     for algo, seen in sorted(versions.items()):
         if len(seen) > 1:
             problems.append(f"runs of algo={algo} were computed with numerics versions {sorted(seen)}: "
@@ -81,11 +83,11 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
     if not rows:
         where = ", ".join(str(d) for d in dirs)
         raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}")
-    return Collection(runs=pd.DataFrame(rows), curves=curves, problems=problems)
+    return Collection(runs=pd.DataFrame(rows), curves=curves, problems=problems, diagnostics=diagnostics)
 
 
 def _collect_folder(top: Path, folder: Path, rows: list, curves: dict, problems: list, versions: dict,
-                    seeds: tuple[int, int] | None) -> None:
+                    seeds: tuple[int, int] | None, diagnostics: dict) -> None:
     """``collect``'s work on one folder of runs (``folder``: ``top`` itself, or its unpacked copy),
     naming each run by its place under ``top``."""
     for run_dir in run_dirs(folder):
@@ -120,4 +122,9 @@ def _collect_folder(top: Path, folder: Path, rows: list, curves: dict, problems:
             curves[key] = curve
         except (DamagedRunError, ValueError, TypeError) as exc:
             problems.append(f"{name}: {exc}; its summary is used, its curve is not")
+        if (run_dir / files.DIAGNOSTICS).is_file():
+            try:
+                diagnostics[key] = pd.read_csv(run_dir / files.DIAGNOSTICS)
+            except (ValueError, OSError) as exc:
+                problems.append(f"{name}: {files.DIAGNOSTICS} unreadable ({type(exc).__name__}); left out")
         rows.append(row)

@@ -59,6 +59,42 @@ def plot_curves(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: P
     plt.close(fig)
 
 
+DIAGNOSTIC = "td_error_abs"  # the diagnostics figure's column: how large the updates' TD errors are
+
+
+def diagnostic_medians(runs: pd.DataFrame, diagnostics: dict, keys: list[str], column: str = DIAGNOSTIC) -> pd.DataFrame:
+    """Per group and episode: the median over runs of a per-episode diagnostic (runs without
+    ``diagnostics.csv`` left out), and the number of runs."""
+    frames = []
+    for values, g in (runs.groupby(keys, sort=True, dropna=False) if keys else [((), runs)]):
+        stack = [diagnostics[r][column].to_numpy(float) for r in g["run"] if r in diagnostics and column in diagnostics[r]]
+        if not stack:
+            continue
+        n = min(len(c) for c in stack)
+        data = np.stack([c[:n] for c in stack])
+        frames.append(pd.DataFrame({"group": _name(keys, values), "episode": np.arange(1, n + 1),
+                                    f"median_{column}": np.median(data, axis=0), "runs": len(stack)}))
+    return pd.concat(frames, ignore_index=True) if frames else pd.DataFrame()
+
+
+def plot_diagnostics(panels: dict[str, pd.DataFrame], titles: dict[str, str], path: Path,
+                     column: str = DIAGNOSTIC) -> None:
+    """diagnostics.png: one panel per env, the median per-episode diagnostic of each group (log scale)."""
+    fig, axes = plt.subplots(1, len(panels), figsize=(7 * len(panels), 4.5), squeeze=False)
+    for ax, (env, medians) in zip(axes[0], panels.items()):
+        for group, m in medians.groupby("group", sort=False):
+            ax.plot(m.episode, m[f"median_{column}"], label=f"{group} ({m.runs.iloc[0]} runs)", lw=1.2)
+        ax.set_yscale("log")
+        ax.set_xlabel("episode")
+        ax.set_ylabel(f"median over runs of the episode's mean {column.replace('_abs', ' |.|')}")
+        ax.set_title(titles[env], fontsize=9)
+        ax.legend(fontsize=7)
+        ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
 # Numeric keys that get a "mean first-100 return vs key" figure when a sweep varies them:
 # key -> (axis label, log scale). env.p_jump is the paper's second gridworld figure.
 SWEEP_AXES = {"env.p_jump": ("jump success probability p_j", False),

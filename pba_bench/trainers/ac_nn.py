@@ -43,7 +43,7 @@ from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
 from pba_bench.errors import BatchMismatchError
-from pba_bench.trainers import episodes as episodes_, evaluation as evaluation_, fused
+from pba_bench.trainers import diagnostics as diagnostics_, episodes as episodes_, evaluation as evaluation_, fused
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
 from pba_bench.trainers.spaces import ActionHead, action_head, observation_encoder
@@ -161,6 +161,24 @@ def sample(head: ActionHead, out: torch.Tensor, noise: np.ndarray) -> torch.Tens
     return mean + std * torch.from_numpy(np.asarray(noise)).to(out.dtype)
 
 
+def step_diagnostics(head: ActionHead, out: torch.Tensor, delta, value_s, shaping, policy: nn.Module,
+                     value: nn.Module) -> list[float]:
+    """One update's diagnostics as torch computes them, after ``backward`` (``fused.DIAGNOSTICS``
+    order): |delta|, V(s), the entropy of the policy at s (outputs ``out``), |F|, and the L2 norms
+    of the policy's and the value's gradients."""
+    out, value_s = out.detach(), torch.as_tensor(value_s).detach()
+    if head.kind == "categorical":
+        entropy = torch.distributions.Categorical(logits=out).entropy()
+    else:
+        std = nn.functional.softplus(out[..., head.n:]) + SIGMA_FLOOR
+        entropy = torch.distributions.Normal(out[..., :head.n], std, validate_args=False).entropy().sum(-1)
+
+    def norm(net):
+        return math.sqrt(sum(float((p.grad.double() ** 2).sum()) for p in net.parameters()))
+
+    return [abs(float(delta)), float(value_s), float(entropy), abs(float(shaping)), norm(policy), norm(value)]
+
+
 def _env_batch(env, env_spec, seeds: list[int], head: ActionHead):
     """The N agents' envs: the spec's compiled twin where it has one, else one gymnasium env each."""
     if env_spec.batched_twin is not None:
@@ -220,6 +238,11 @@ class FusedNets:
     def flat(self, i: int) -> np.ndarray:
         """Agent i's parameters, in the layout above."""
         return self.p[i].copy()
+
+    def actor_critic(self, i: int) -> dict[str, np.ndarray]:
+        """Agent i's parameters as a run's ``params``: ``actor`` (the policy's layers) and ``critic``
+        (the value's), each in the layout above (copies)."""
+        return {"actor": self.p[i, :self.n_policy].copy(), "critic": self.p[i, self.n_policy:].copy()}
 
     def policy_outputs(self, i: int, x: np.ndarray) -> np.ndarray:
         """Agent i's policy outputs (logits, or means then pre-softplus scales) for encoded
@@ -289,7 +312,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     ahead = codes == shaping.AHEAD
     envs = _env_batch(env, env_spec, [r.seed for r in runs], head)
     book = episodes_.Lockstep(n, episodes, env_spec.episode_stats(n), envs.reset,
-                              [evaluation_.Recorder(r) for r in runs])
+                              [evaluation_.Recorder(r) for r in runs], diagnostics_.NEURAL)
     agents = fused.Agents(codes, np.array([r.algo.gamma for r in runs], dtype=np.float64),
                           np.array([r.algo.lr_actor for r in runs], dtype=p.dtype),
                           np.array([r.algo.lr_critic for r in runs], dtype=p.dtype), book.active)
@@ -299,6 +322,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     policy_acts = np.zeros_like(acts)  # the policy's activations where each agent's action was drawn
     g, spare, grad = np.zeros((n, nets.width), p.dtype), np.zeros((n, 2, nets.width), p.dtype), np.zeros_like(p)
     shaped, diverged = np.zeros(n), np.zeros(n, dtype=np.bool_)
+    diag = np.zeros((n, fused.DIAGNOSTICS))
     everyone = np.arange(n)
 
     def draw(x: np.ndarray, agents_: np.ndarray, into: np.ndarray) -> np.ndarray:
@@ -312,7 +336,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         return head.env_actions(sampled if head.kind == "gaussian" else sampled[:, 0])
 
     def evaluate(i: int) -> tuple:  # agent i's evaluation policy, with the parameters after this step's update
-        return deterministic_policy(nets, i, encode, head), head.for_env
+        return deterministic_policy(nets, i, encode, head), head.for_env, lambda: nets.actor_critic(i)
 
     active = book.active
     envs.reset(everyone)
@@ -346,11 +370,11 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
                      fused.Transition(x, x2, action, reward, term, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev),
                      agents, fused.AdamStep(dt(1 - b1), dt(b2), dt(1 - b2), dt(eps_adam), dt(1 / (1 - b1 ** steps)),
                                             dt(math.sqrt(1 - b2 ** steps))),
-                     fused.Scratch(acts, acts2, policy_acts, cached, g, spare, grad), shaped, diverged)
+                     fused.Scratch(acts, acts2, policy_acts, cached, g, spare, grad), shaped, diverged, diag)
         if diverged.any():
-            book.diverge(diverged)
+            book.diverge(diverged, envs.elapsed)
 
-        book.accumulate(reward, shaped, obs2, env_action)
+        book.accumulate(reward, shaped, obs2, env_action, diag)
         restarted = book.end_episodes(term, trunc, envs.elapsed, evaluate)
         obs = envs.observe()
         x = encode(obs)
@@ -364,7 +388,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
 
     if hasattr(envs, "close"):
         envs.close()
-    return book.results(lambda i: {"flat": nets.flat(i)})
+    return book.results(nets.actor_critic)
 
 
 def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,
@@ -379,14 +403,32 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
 
 
 def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
-    """The deterministic policy of a finished run's parameters (``params["flat"]``): the argmax logit
+    """The deterministic policy of a finished run's parameters (``params["actor"]``, ``["critic"]``): the argmax logit
     (Discrete) or the Gaussian's mean clipped to the bounds (Box), on raw observations; and the
     action head's map to what ``env.step`` takes."""
     encode, obs_width, head = _layout(run.env, run.env_spec)
     nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
                      run.algo.dtype)
-    nets.p[0] = result.params["flat"]
+    nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
     return deterministic_policy(nets, 0, encode, head), head.for_env
+
+
+def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+    """The stochastic policy of a finished run's parameters, sampled with ``rng``: mean + std * a
+    standard normal, clipped to the bounds (Box), or the categorical (Discrete)."""
+    encode, obs_width, head = _layout(run.env, run.env_spec)
+    nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
+                     run.algo.dtype)
+    nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        out = nets.policy_outputs(0, encode(obs))
+        if head.kind == "categorical":
+            probs = evaluation_.softmax_rows(out)
+            return head.env_actions(evaluation_.sampled_table_policy(probs, rng)(np.arange(len(out))))
+        std = np.logaddexp(0.0, out[:, head.n:]) + SIGMA_FLOOR  # softplus
+        return head.env_actions(out[:, :head.n] + std * rng.standard_normal(std.shape))
+    return act, head.for_env
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,
@@ -426,10 +468,12 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
             return sample(head, policy(x_of(o)), u)
 
     curve = empty_curve(CURVE_COLUMNS + stats.columns)
+    diag_rows = []
     obs, info = gym_env.reset(seed=seed)
     for _ in range(episodes):
         a = draw(obs)
         phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
+        diag_sum = np.zeros(len(diagnostics_.NEURAL))
         while True:
             ran = head.env_actions(a.numpy()[None])[0]
             obs2, r, term, trunc, info2 = gym_env.step(head.for_env(ran))
@@ -446,7 +490,9 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
                 v[0].detach(), v[1].detach())
             opt_pi.zero_grad()
             opt_v.zero_grad()
+            out = policy(x[0])
             (-(delta * v[0]) - target * logp).backward()
+            diag_sum += step_diagnostics(head, out, delta, v[0], float(shaped) - float(r), policy, value)
             opt_pi.step()
             opt_v.step()
             if on_step is not None:
@@ -462,7 +508,10 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
             obs, info = obs2, info2
         for k, val in zip(curve, (ret, shaped_ret, t, bool(term), *stats.end(0, t))):
             curve[k].append(val)
+        diag_rows.append(diag_sum / t)
         obs, info = gym_env.reset()
     gym_env.close()
     out = curve_arrays(curve)
-    return RunResult(curve=out, env_steps=int(out["length"].sum()))
+    rows = np.array(diag_rows).reshape(-1, len(diagnostics_.NEURAL))
+    return RunResult(curve=out, env_steps=int(out["length"].sum()),
+                     diagnostics={k: rows[:, j] for j, k in enumerate(diagnostics_.NEURAL)})

@@ -35,7 +35,7 @@ from pba_bench import potentials, shaping
 from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
-from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import diagnostics, evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.episodes import Progress
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
@@ -68,7 +68,7 @@ def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, prob
 def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached, obs_of,
                   next_state, cum, reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state,
                   max_steps, phi_s, phi_sa, scheme, gamma, lr_actor, lr_critic, actor_update, first_action,
-                  phi_terminal):
+                  phi_terminal, sums):
     probs = np.empty(theta.shape[1])
     for ep in range(first, first + count):
         s = tabular.start(rng, start_cum, draw_start, start_state)
@@ -92,6 +92,7 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
                 scheme, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
                 phi_prev, V[o], V[o2], phi_terminal)
             boltzmann_row(theta, o, 1.0, probs)
+            diagnostics.add(sums, ep, delta, V[o], diagnostics.entropy(probs), shaped - r)
             actor_critic_update(theta, V, o, a, tgt, delta, lr_actor, lr_critic, probs, actor_update)
             ret += r
             shaped_ret += shaped
@@ -137,25 +138,42 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     m = model
     steps = registry.time_limit(env)
     recorder = evaluation_.Recorder(run)
+    sums = diagnostics.zeros(episodes)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
                       m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps, phi_s,
                       phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
-                      ACTOR_UPDATES.index(algo.actor_update), _first_action(run), scheme.terminal_potential)
+                      ACTOR_UPDATES.index(algo.actor_update), _first_action(run), scheme.terminal_potential, sums)
         if recorder.due(first + count):
             recorder.record(first + count, int(curve["length"][:first + count].sum()),
-                            evaluation_.greedy_table_policy(theta))
+                            evaluation_.greedy_table_policy(theta), policy=_tables(theta, V))
         if on_progress is not None:
             on_progress(first + count)
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V},
-                     evaluation=recorder.table())
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=_tables(theta, V)(),
+                     evaluation=recorder.table(), diagnostics=diagnostics.means(sums, curve["length"]),
+                     snapshots=recorder.snapshots)
+
+
+def _tables(theta: np.ndarray, V: np.ndarray) -> Callable[[], dict]:
+    """The saved policy's content, taken when called: copies of theta and V."""
+    return lambda: {"theta": theta.copy(), "V": V.copy()}
 
 
 def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run: the argmax of theta per observation (and the
     identity for the env's actions)."""
     return evaluation_.greedy_table_policy(result.params["theta"]), lambda a: a
+
+
+def values(run, result: RunResult) -> np.ndarray:
+    """The critic's V per observation."""
+    return result.params["V"]
+
+
+def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+    """The softmax actor of a finished run, sampled with ``rng``."""
+    return evaluation_.sampled_table_policy(evaluation_.softmax_rows(result.params["theta"]), rng), lambda a: a
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int, episodes: int,
@@ -191,6 +209,8 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
     sample = sample_action.py_func
     update = actor_critic_update.py_func
     rule = shaping.shaped_td.py_func
+    add, entropy = diagnostics.add.py_func, diagnostics.entropy.py_func
+    sums = diagnostics.zeros(episodes)
 
     def phi(kind, o, info, a=None):  # this scheme's potential (0 if it uses the other kind)
         if pot is None or pot.kind != kind:
@@ -227,6 +247,7 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
                 on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
                              terminated=terminated, truncated=truncated, shaped_reward=shaped))
             boltzmann(theta, o, 1.0, probs)
+            add(sums, ep, delta, V[o], entropy(probs), shaped - r)
             update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, actor_update)
             ret += r
             shaped_ret += shaped
@@ -239,8 +260,10 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
             o, a = o2, a2
         set_row(curve, ep, ret, shaped_ret, t, terminated)
         if recorder.due(ep + 1):
-            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta))
+            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta),
+                            policy=_tables(theta, V))
         progress.update(ep + 1)
     gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"theta": theta, "V": V},
-                     evaluation=recorder.table())
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=_tables(theta, V)(),
+                     evaluation=recorder.table(), diagnostics=diagnostics.means(sums, curve["length"]),
+                     snapshots=recorder.snapshots)

@@ -46,9 +46,15 @@ class Lockstep:
     """
 
     def __init__(self, n: int, episodes: int, stats, reset: Callable[[list[int]], None],
-                 recorders: list[evaluation_.Recorder] | None = None):
-        """``reset(agents)`` restarts those agents' envs; ``recorders``: each agent's evaluation points."""
+                 recorders: list[evaluation_.Recorder] | None = None, diagnostics: tuple[str, ...] = ()):
+        """``reset(agents)`` restarts those agents' envs; ``recorders``: each agent's evaluation
+        points; ``diagnostics``: the names of the per-step values ``accumulate`` gets (their
+        per-episode means become each result's ``diagnostics``)."""
         self.n, self.episodes, self.stats, self.reset = n, episodes, stats, reset
+        self.diag_columns = diagnostics
+        self.diag_sums = np.zeros((n, len(diagnostics)))
+        self.diag_rows: list[list[np.ndarray]] = [[] for _ in range(n)]
+        self.diverged_at: list[dict | None] = [None] * n
         self.active = np.ones(n, dtype=bool)
         self.status = ["ok"] * n
         self.done = np.zeros(n, dtype=np.int64)
@@ -58,23 +64,30 @@ class Lockstep:
         self.recorders = recorders
         self.reported = 0
 
-    def diverge(self, bad: np.ndarray) -> None:
-        """Stop the agents in ``bad`` with status ``diverged`` (their last finite parameters are kept)."""
+    def diverge(self, bad: np.ndarray, elapsed: np.ndarray) -> None:
+        """Stop the agents in ``bad`` with status ``diverged`` (their last finite parameters are kept),
+        recording the episode and the step in it (``elapsed``, 1-based) of the failed update."""
         for i in np.flatnonzero(bad):
             self.status[i] = "diverged"
+            self.diverged_at[i] = {"episode": int(self.done[i]) + 1, "step": int(elapsed[i])}
         self.active &= ~bad
 
-    def accumulate(self, reward: np.ndarray, shaped: np.ndarray, obs2: np.ndarray, env_action: np.ndarray) -> None:
-        """Add a step's env and shaped rewards of the active agents; the env's own columns see the step."""
+    def accumulate(self, reward: np.ndarray, shaped: np.ndarray, obs2: np.ndarray, env_action: np.ndarray,
+                   diag: np.ndarray | None = None) -> None:
+        """Add a step's env and shaped rewards (and diagnostics, one row per agent) of the active
+        agents; the env's own columns see the step."""
         self.ep_ret += np.where(self.active, reward, 0.0)
         self.ep_shaped += np.where(self.active, shaped, 0.0)
+        if diag is not None:
+            self.diag_sums += np.where(self.active[:, None], diag, 0.0)
         self.stats.step(obs2, env_action, self.active)
 
     def end_episodes(self, term: np.ndarray, trunc: np.ndarray, elapsed: np.ndarray,
                      evaluate: Callable[[int], tuple] | None = None) -> np.ndarray:
         """Close the episodes that ended this step; the mask of agents whose env was reset.
 
-        ``evaluate(i) -> (act, for_env)``: agent i's policy as it is now, for a due evaluation point."""
+        ``evaluate(i) -> (act, for_env, policy)``: agent i's policy as it is now, for a due
+        evaluation point or snapshot (``policy()``: its saved-policy content)."""
         ended = np.flatnonzero(self.active & (term | trunc))
         for i in ended:
             c = self.curves[i]
@@ -82,12 +95,15 @@ class Lockstep:
             row = (self.ep_ret[i], self.ep_shaped[i], length, bool(term[i]), *self.stats.end(i, length))
             for column, value in zip(c, row):
                 c[column].append(value)
+            self.diag_rows[i].append(self.diag_sums[i] / max(length, 1))
+            self.diag_sums[i] = 0.0
             self.ep_ret[i] = self.ep_shaped[i] = 0.0
             self.done[i] += 1
             self.steps_done[i] += length
             recorder = self.recorders[i] if self.recorders else None
             if recorder is not None and evaluate is not None and recorder.due(int(self.done[i])):
-                recorder.record(int(self.done[i]), int(self.steps_done[i]), *evaluate(i))
+                act, for_env, policy = evaluate(i)
+                recorder.record(int(self.done[i]), int(self.steps_done[i]), act, for_env, policy)
             if self.done[i] >= self.episodes:
                 self.active[i] = False
             else:
@@ -110,37 +126,48 @@ class Lockstep:
         for i, c in enumerate(self.curves):
             curve = curve_arrays(c)
             table = self.recorders[i].table() if self.recorders else None
+            diag = None
+            if self.diag_columns:
+                rows = np.array(self.diag_rows[i]).reshape(-1, len(self.diag_columns))
+                diag = {k: rows[:, j] for j, k in enumerate(self.diag_columns)}
             out.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=self.status[i],
-                                 params=params(i), evaluation=table))
+                                 params=params(i), evaluation=table, diagnostics=diag,
+                                 snapshots=self.recorders[i].snapshots if self.recorders else {},
+                                 diverged_at=self.diverged_at[i]))
         return out
 
 
 class EpisodeRecorder(gym.Wrapper):
     """Outermost wrapper: one curve row per finished episode (env return from ``info["env_reward"]``),
-    with the env's own columns from its ``episode_stats``."""
+    with the env's own columns from its ``episode_stats``, and the episode's mean |F| in
+    ``shaping_abs`` (its diagnostics)."""
 
     def __init__(self, env: gym.Env, stats_class: type):
         super().__init__(env)
         self.stats = stats_class(1)
         self.curve = empty_curve(CURVE_COLUMNS + stats_class.columns)
+        self.shaping_abs: list[float] = []
         self._ep = None
 
     def reset(self, **kwargs):
         obs, info = self.env.reset(**kwargs)
-        self._ep = {"ret": 0.0, "shaped": 0.0, "t": 0}
+        self._ep = {"ret": 0.0, "shaped": 0.0, "t": 0, "abs_f": 0.0}
         return obs, info
 
     def step(self, action):
         obs, reward, terminated, truncated, info = self.env.step(action)
         ep = self._ep
-        ep["ret"] += info.get("env_reward", reward)
+        env_reward = info.get("env_reward", reward)
+        ep["ret"] += env_reward
         ep["shaped"] += reward
+        ep["abs_f"] += abs(float(reward) - float(env_reward))
         ep["t"] += 1
         self.stats.step(np.asarray(obs)[None], np.asarray(action)[None], np.ones(1, dtype=bool))
         if terminated or truncated:
             row = (ep["ret"], ep["shaped"], ep["t"], bool(terminated), *self.stats.end(0, ep["t"]))
             for column, value in zip(self.curve, row):
                 self.curve[column].append(value)
+            self.shaping_abs.append(ep["abs_f"] / ep["t"])
         return obs, reward, terminated, truncated, info
 
     @property

@@ -26,15 +26,27 @@ COLUMNS = ("episode", "env_steps", "return_mean", "return_std", "length_mean", "
 
 @dataclass(frozen=True)
 class Plan:
-    """``every``: training episodes between evaluation points (0: no evaluation); ``episodes``: m per point."""
+    """``every``: training episodes between evaluation points (0: no evaluation); ``episodes``: m per
+    point; ``snapshot_every``: training episodes between saved policy snapshots (0: none; the
+    final policy is saved anyway)."""
 
     every: int = 0
     episodes: int = 10
+    snapshot_every: int = 0
 
-    def due(self, done: int, total: int) -> bool:
+    def evaluates(self, done: int, total: int) -> bool:
         """Whether an evaluation point falls after ``done`` of ``total`` training episodes: every
         ``every``-th, and the last one (so a run always ends with a final evaluation)."""
         return self.every > 0 and done > 0 and (done % self.every == 0 or done == total)
+
+    def snapshots(self, done: int, total: int) -> bool:
+        """Whether a policy snapshot is taken after ``done`` of ``total`` episodes (every
+        ``snapshot_every``-th before the last; the last is the saved final policy)."""
+        return self.snapshot_every > 0 and 0 < done < total and done % self.snapshot_every == 0
+
+    def due(self, done: int, total: int) -> bool:
+        """Whether a trainer must stop after ``done`` episodes for an evaluation point or a snapshot."""
+        return self.evaluates(done, total) or self.snapshots(done, total)
 
     def points(self, total: int) -> list[int]:
         """The training-episode counts after which evaluations happen, in order."""
@@ -86,17 +98,23 @@ class Recorder:
         self.plan, self.total, self.run_seed = run.evaluation, run.episodes, run.seed
         self.env, self.env_spec = run.env, run.env_spec
         self.rows: list[tuple] = []
+        self.snapshots: dict[int, dict] = {}
 
     def due(self, done: int) -> bool:
-        """``plan.due`` for this run's budget."""
+        """``plan.due`` for this run's budget: an evaluation point or a snapshot after ``done`` episodes."""
         return self.plan.due(done, self.total)
 
     def record(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
-               for_env: Callable = lambda a: a) -> None:
-        """Run the m episodes of the point after ``done`` training episodes (``env_steps`` steps)."""
-        out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
-        self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
-                          float(out["length"].mean()), float(out["terminated"].mean())))
+               for_env: Callable = lambda a: a, policy: Callable[[], dict] | None = None) -> None:
+        """What is due after ``done`` training episodes (``env_steps`` steps): the m episodes of an
+        evaluation point, and a snapshot of ``policy()`` (the learner's saved-policy content, taken
+        as it is now; ``pba_bench.trainers.saved``)."""
+        if self.plan.evaluates(done, self.total):
+            out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
+            self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
+                              float(out["length"].mean()), float(out["terminated"].mean())))
+        if policy is not None and self.plan.snapshots(done, self.total):
+            self.snapshots[done] = policy()
 
     def table(self) -> dict[str, np.ndarray] | None:
         """The recorded points as columns (``episode``, ``env_steps`` int64), or None without evaluation."""
@@ -105,6 +123,25 @@ class Recorder:
         cols = list(zip(*self.rows)) if self.rows else [[] for _ in COLUMNS]
         return {k: np.asarray(v, dtype=np.int64 if k in ("episode", "env_steps") else np.float64)
                 for k, v in zip(COLUMNS, cols)}
+
+
+def sampled_table_policy(probs: np.ndarray, rng: np.random.Generator) -> Callable[[np.ndarray], np.ndarray]:
+    """Actions drawn from ``probs[obs]`` (one distribution per observation index) with ``rng``, by
+    inverse CDF at one uniform per observation."""
+    cum = np.cumsum(probs, axis=1)
+
+    def act(obs: np.ndarray) -> np.ndarray:
+        rows = cum[np.asarray(obs, np.int64).reshape(-1)]
+        u = rng.random(len(rows))[:, None]
+        return np.minimum((rows <= u * rows[:, -1:]).sum(axis=1), probs.shape[1] - 1)
+    return act
+
+
+def softmax_rows(table: np.ndarray, temperature: float = 1.0) -> np.ndarray:
+    """softmax(table[o] / temperature) per row (max subtracted)."""
+    z = (table - table.max(axis=1, keepdims=True)) / temperature
+    e = np.exp(z)
+    return e / e.sum(axis=1, keepdims=True)
 
 
 def greedy_table_policy(table: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:

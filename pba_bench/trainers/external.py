@@ -83,6 +83,8 @@ def validate(cfg) -> None:
             "algo=external runs it only for a learner that declares a `potential` keyword and shapes itself")
     require(cfg.eval_every == 0, "eval_every", cfg.eval_every,
             "0 for algo=external (pba-bench cannot play your policy; return evaluation numbers as extra keys)")
+    require(cfg.save_every == 0, "save_every", cfg.save_every,
+            "0 for algo=external (pba-bench does not save your learner's policy)")
 
 
 def _check(episodes_out, episodes: int, path: str) -> list[Mapping]:

@@ -250,6 +250,58 @@ def _head(out, kind, n, action, dlp):
     return out[a] - m - log_(total)
 
 
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _head_entropy(out, kind, n):
+    """The entropy (nats) of the policy with outputs ``out``: a diagonal Gaussian's sum of
+    log sigma + (1 + log 2 pi) / 2, or a categorical's -sum p log p."""
+    if kind == GAUSSIAN:
+        h = 0.0
+        for d in range(n):
+            h += log_(softplus_(out[n + d]) + SIGMA_FLOOR) + 0.5 + HALF_LOG_2PI
+        return h
+    m = out[0]
+    for j in range(1, n):
+        if out[j] > m:
+            m = out[j]
+    total = 0.0
+    for j in range(n):
+        total += exp_(out[j] - m)
+    log_total = log_(total)
+    h = 0.0
+    for j in range(n):
+        h -= exp_(out[j] - m) / total * (out[j] - m - log_total)
+    return h
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _norm(g, lo, hi):
+    """The L2 norm of g[lo:hi] in float64, summed in eight interleaved partial sums (a fixed order
+    that still vectorises) and combined pairwise."""
+    s0 = s1 = s2 = s3 = s4 = s5 = s6 = s7 = 0.0
+    k = lo
+    while k + 8 <= hi:
+        a0, a1, a2, a3 = float(g[k]), float(g[k + 1]), float(g[k + 2]), float(g[k + 3])
+        a4, a5, a6, a7 = float(g[k + 4]), float(g[k + 5]), float(g[k + 6]), float(g[k + 7])
+        s0 += a0 * a0
+        s1 += a1 * a1
+        s2 += a2 * a2
+        s3 += a3 * a3
+        s4 += a4 * a4
+        s5 += a5 * a5
+        s6 += a6 * a6
+        s7 += a7 * a7
+        k += 8
+    tail = 0.0
+    while k < hi:
+        a = float(g[k])
+        tail += a * a
+        k += 1
+    return math.sqrt(((s0 + s1) + (s2 + s3)) + ((s4 + s5) + (s6 + s7)) + tail)
+
+
+DIAGNOSTICS = 6  # diag[i]: |delta|, V(s), policy entropy, |F|, actor and critic gradient norms
+
+
 # The kernels' arguments, grouped (numba takes namedtuples of arrays and scalars as they are):
 # the parameters and Adam's moments, (N, P) each; the networks' layout and the action head;
 # one lockstep's transition per agent; the agents' own constants; Adam's step constants (in the
@@ -263,11 +315,12 @@ Scratch = namedtuple("Scratch", "acts acts2 policy_acts cached g spare grad")
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
-def update(params, layout, step, agents, adam, scratch, shaped, diverged):
+def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
     """One AC-PBA update of every active agent, in place; ``shaped[i]`` = r + F, ``diverged[i]`` set
-    (and the update skipped) when the agent's loss term is not finite. ``scratch.policy_acts[i]``
-    holds the policy's activations at s when ``scratch.cached[i]`` (``sample`` computed them with
-    these parameters)."""
+    (and the update skipped) when the agent's loss term is not finite; ``diag[i]`` the update's
+    diagnostics (``DIAGNOSTICS``: read from what the update computed, never fed back).
+    ``scratch.policy_acts[i]`` holds the policy's activations at s when ``scratch.cached[i]``
+    (``sample`` computed them with these parameters)."""
     p, m, v = params
     n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_act = layout
     x, x2, action, reward, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev = step
@@ -308,6 +361,12 @@ def update(params, layout, step, agents, adam, scratch, shaped, diverged):
         _backward(w, pi_w, pi_b, pi_sizes, pa, g[i], spare[i, 0], gr)
         g[i, 0] = -delta
         _backward(w, v_w, v_b, v_sizes, acts[i], g[i], spare[i, 0], gr)
+        diag[i, 0] = abs(delta)
+        diag[i, 1] = v_s
+        diag[i, 2] = _head_entropy(out, kind, n_act)
+        diag[i, 3] = abs(sh - reward[i])
+        diag[i, 4] = _norm(gr, 0, n_policy)
+        diag[i, 5] = _norm(gr, n_policy, gr.shape[0])
         step_actor, step_critic = lr_actor[i] * inv_bc1, lr_critic[i] * inv_bc1
         for k in range(gr.shape[0]):
             gk = gr[k]

@@ -56,8 +56,13 @@ class AlgoSpec:
     - ``terminal_potential_tasks``: the tasks in which ``scheme.terminal_potential`` may be non-zero;
     - ``greedy``: ``"module:function"``, ``function(run, result) -> (act, for_env)``: the
       deterministic policy of a run's final parameters (``act``: obs batch -> actions; ``for_env``:
-      one action -> what ``env.step`` takes), as its evaluation episodes play it; None where the
-      result keeps no parameters (SB3, a user's learner);
+      one action -> what ``env.step`` takes), as its evaluation episodes play it, from a result
+      whose ``params`` (or ``saved`` files) are the run's saved policy (``trainers.saved``); None
+      where a learner saves none (a user's learner);
+    - ``sampler``: ``"module:function"``, ``function(run, result, rng) -> (act, for_env)``: the
+      stochastic policy the learner trained with, drawing from ``rng`` (``pba-bench-eval --sample``);
+    - ``values``: ``"module:function"``, ``function(run, result) -> array``: a tabular learner's
+      value of each observation (its policy map's colours); None: not tabular;
     - ``fingerprint(cfg) -> str | None``: what identifies the learner's code beyond its numerics
       version (a user's module's SHA-256), recorded in the run record and compared on resume;
     - ``prefix_reruns``: a run's first K episodes do not depend on its episode budget, so
@@ -82,6 +87,8 @@ class AlgoSpec:
     lookback_starts: tuple[str, ...] = ("zero",)
     terminal_potential_tasks: tuple[str, ...] = ()
     greedy: str | None = None
+    sampler: str | None = None
+    values: str | None = None
     fingerprint: Callable[[Any], str | None] | None = None
     prefix_reruns: bool = True
 
@@ -101,6 +108,14 @@ class AlgoSpec:
     def greedy_policy(self, run, result) -> tuple[Callable, Callable] | None:
         """(act, for_env): the deterministic policy of a finished run's parameters (``greedy``), or None."""
         return load(self.greedy)(run, result) if self.greedy else None
+
+    def sampled_policy(self, run, result, rng) -> tuple[Callable, Callable] | None:
+        """(act, for_env): the stochastic policy of a finished run's parameters (``sampler``), or None."""
+        return load(self.sampler)(run, result, rng) if self.sampler else None
+
+    def state_values(self, run, result):
+        """A tabular learner's value per observation (``values``), or None."""
+        return load(self.values)(run, result) if self.values else None
 
 
 def load(path: str) -> Callable:
@@ -188,28 +203,31 @@ AC_NN_BATCHABLE = ("seed", "scheme.name", "scheme.potential", "scheme.state_pote
                    "scheme.potential_kwargs.*", "algo.lr_actor", "algo.lr_critic")
 _SB3 = dict(schema=config.Sb3Config, schema_name="sb3_schema", trainer="pba_bench.trainers.sb3:train_run",
             observations=ANY, actions=ANY, schemes=("none", "pbrs", "back"), reproducible_on=ITS_CPU,
-            validate=_validate_sb3)
+            validate=_validate_sb3, greedy="pba_bench.trainers.sb3:greedy", sampler="pba_bench.trainers.sb3:sampler")
 
 _TD_CONTROL = dict(schema=config.TdControlConfig, schema_name="td_control_schema",
                    trainer="pba_bench.trainers.td_control:train_run", observations=FINITE, actions=FINITE,
                    schemes=ALL_SCHEMES + ADVICE_SCHEMES, validate=_validate_td_control, tunable_keys=("algo.lr",),
-                   tasks=("train", "wiewiora_equivalence"), greedy="pba_bench.trainers.td_control:greedy")
+                   tasks=("train", "wiewiora_equivalence"), greedy="pba_bench.trainers.td_control:greedy",
+                   sampler="pba_bench.trainers.td_control:sampler", values="pba_bench.trainers.td_control:values")
 
 ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
     AlgoSpec("ac_tabular", config.AcTabularConfig, "pba_bench.trainers.ac_tabular:train_run", FINITE, FINITE,
              ALL_SCHEMES, validate=_validate_ac_tabular, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
              lookback_starts=("zero", "start_up"), terminal_potential_tasks=("train",),
-             greedy="pba_bench.trainers.ac_tabular:greedy"),
+             greedy="pba_bench.trainers.ac_tabular:greedy", sampler="pba_bench.trainers.ac_tabular:sampler",
+             values="pba_bench.trainers.ac_tabular:values"),
     AlgoSpec("soft_q", config.SoftQConfig, "pba_bench.trainers.soft_q:train_run", FINITE, FINITE, ("none", "pbrs"),
              validate=_validate_soft_q, tunable_keys=("algo.lr", "algo.alpha"),
              tasks=("train", "soft_q_equivalence"), terminal_potential_tasks=("soft_q_equivalence",),
-             greedy="pba_bench.trainers.soft_q:greedy"),
+             greedy="pba_bench.trainers.soft_q:greedy", sampler="pba_bench.trainers.soft_q:sampler",
+             values="pba_bench.trainers.soft_q:values"),
     AlgoSpec("q_learning", **_TD_CONTROL),
     AlgoSpec("sarsa", **_TD_CONTROL),
     AlgoSpec("ac_nn", config.AcNNConfig, "pba_bench.trainers.ac_nn:train_run", ANY, ANY, ALL_SCHEMES,
              numerics_version=2, validate=_validate_ac_nn, batch_trainer="pba_bench.trainers.ac_nn:train_batch_runs",
              batchable_keys=AC_NN_BATCHABLE, tunable_keys=("algo.lr_actor", "algo.lr_critic"),
-             greedy="pba_bench.trainers.ac_nn:greedy"),
+             greedy="pba_bench.trainers.ac_nn:greedy", sampler="pba_bench.trainers.ac_nn:sampler"),
     AlgoSpec("sb3_a2c", **_SB3),
     AlgoSpec("sb3_ppo", **_SB3),
     # DQN's epsilon decays over exploration_fraction of total_timesteps (episodes x the time limit)

@@ -51,7 +51,12 @@ class RunResult:
 
     ``status`` is ``"ok"`` or ``"diverged"`` (a non-finite loss or value stopped training);
     ``evaluation`` the evaluation points' columns (``pba_bench.trainers.evaluation``), None without;
-    ``extra_columns`` the curve's columns beyond ``columns_for(env)`` (a user's learner's own).
+    ``extra_columns`` the curve's columns beyond ``columns_for(env)`` (a user's learner's own);
+    ``diagnostics`` per-episode means of what the updates computed (``pba_bench.trainers.diagnostics``),
+    None where a learner records none; ``saved`` the files of a learner that saves its policy itself
+    (SB3's ``model.zip``; None: ``params`` are the saved policy); ``snapshots`` the saved-policy
+    content at episode counts (``save_every``); ``diverged_at`` the episode and step (1-based) of a
+    diverged run's first non-finite update.
     """
 
     curve: dict[str, np.ndarray]
@@ -60,3 +65,7 @@ class RunResult:
     status: str = "ok"
     evaluation: dict[str, np.ndarray] | None = None
     extra_columns: tuple[str, ...] = ()
+    diagnostics: dict[str, np.ndarray] | None = None
+    saved: dict[str, bytes] | None = None
+    snapshots: dict[int, dict] = field(default_factory=dict)
+    diverged_at: dict | None = None

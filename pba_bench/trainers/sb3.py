@@ -11,7 +11,10 @@ the same columns as the env's own trainer, so the report treats these runs like 
 
 from __future__ import annotations
 
+import io
 from collections.abc import Callable
+
+import numpy as np
 
 from pba_bench import potentials
 from pba_bench.config import Sb3Config
@@ -45,6 +48,8 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     progress = Progress(episodes, on_progress)
     recorder_eval = evaluation_.Recorder(run)
 
+    exploration: list[float] = []  # DQN's epsilon when each episode ended (its schedule's value)
+
     class StopAfterEpisodes(BaseCallback):
         def __init__(self):
             super().__init__()
@@ -52,10 +57,13 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
 
         def _on_step(self) -> bool:
             done = recorder.episodes
+            if hasattr(self.model, "exploration_rate"):
+                exploration.extend([float(self.model.exploration_rate)] * (done - len(exploration)))
             if done > self.evaluated and recorder_eval.due(done):
                 self.evaluated = done
                 recorder_eval.record(done, int(sum(recorder.curve["length"])),
-                                     lambda obs: self.model.predict(obs, deterministic=True)[0])
+                                     lambda obs: self.model.predict(obs, deterministic=True)[0],
+                                     policy=lambda: model_files(self.model))
             progress.update(done)
             return done < episodes
 
@@ -73,4 +81,44 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     finally:
         torch.set_num_threads(threads)
     curve = curve_arrays(recorder.curve)
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), evaluation=recorder_eval.table())
+    diagnostics = {"shaping_abs": np.array(recorder.shaping_abs[:episodes])}
+    if exploration:
+        diagnostics["exploration"] = np.array(exploration[:episodes])
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), evaluation=recorder_eval.table(),
+                     diagnostics=diagnostics, saved=model_files(model), snapshots=recorder_eval.snapshots)
+
+
+def model_files(model) -> dict[str, bytes]:
+    """A model's saved policy: SB3's own ``model.zip`` (``model.save``), as bytes."""
+    buf = io.BytesIO()
+    model.save(buf)
+    return {"model.zip": buf.getvalue()}
+
+
+def load_model(run, result):
+    """The SB3 model of a run's saved ``model.zip`` (``result.saved``), on the CPU (its learner's class)."""
+    import stable_baselines3
+
+    advised = run.scheme.name == "ahead"
+    cls = load(SB3_ADVISED[run.algo.name]) if advised else getattr(stable_baselines3, SB3_CLASSES[run.algo.name])
+    model = cls.load(io.BytesIO(result.saved["model.zip"]), device="cpu")
+    if advised:  # biased action selection needs the run's potential back (it is not pickled)
+        model.potential = model.policy.potential = run.scheme.potential
+    return model
+
+
+def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+    """The deterministic policy of a saved model (``model.predict(obs, deterministic=True)``) and
+    the identity for the env's actions."""
+    model = load_model(run, result)
+    return (lambda obs: model.predict(obs, deterministic=True)[0]), (lambda a: a)
+
+
+def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+    """The stochastic policy of a saved model (``deterministic=False``; SB3 samples with torch's
+    generator, seeded here from ``rng``)."""
+    import torch
+
+    model = load_model(run, result)
+    torch.manual_seed(int(rng.integers(2**31)))
+    return (lambda obs: model.predict(obs, deterministic=False)[0]), (lambda a: a)

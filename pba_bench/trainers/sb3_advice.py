@@ -50,10 +50,15 @@ class AdvisedDQN(DQN):
 
     policy_aliases = {"MlpPolicy": AdvisedDQNPolicy}
 
-    def __init__(self, *args, potential: Potential, **kwargs):
+    def __init__(self, *args, potential: Potential | None = None, **kwargs):
         self.potential = potential
         super().__init__(*args, **kwargs)
-        self.policy.potential = potential
+        if getattr(self, "policy", None) is not None:  # SB3's load builds the model first, without it
+            self.policy.potential = potential
+
+    def _excluded_save_params(self) -> list[str]:
+        # The potential is a function of the run's config, given again on load (``sb3.load_model``).
+        return [*super()._excluded_save_params(), "potential"]
 
     def advised_target(self, batch) -> th.Tensor:
         """y = r + gamma (1 - done) max_a' (Q^-(s',a') + phi(s',a')) - phi(s,a) of a replay batch, (batch, 1)."""

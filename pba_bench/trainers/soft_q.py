@@ -24,7 +24,7 @@ from pba_bench.config import SoftQConfig
 from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
-from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import diagnostics, evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers import traces
 from pba_bench.trainers.episodes import Progress
@@ -36,7 +36,7 @@ CHUNKS = 100
 @numba.njit(cache=True)
 def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reached, obs_of, next_state, cum,
                   reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state, max_steps, phi_s,
-                  terminal_potential, scheme, gamma, alpha, lr, trace_o, trace_a, trace_dq, trace_start):
+                  terminal_potential, scheme, gamma, alpha, lr, trace_o, trace_a, trace_dq, trace_start, sums):
     probs = np.empty(Q.shape[1])
     spare = np.empty(Q.shape[1])
     k = trace_start
@@ -47,7 +47,7 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
         t = 0
         while True:
             o = obs_of[s]
-            boltzmann_row(Q, o, alpha, probs)
+            v_o = boltzmann_row(Q, o, alpha, probs)
             a = sample_action(probs, rng.random())
             s2, r, terminated = tabular.step(s, a, rng, next_state, cum, reward, terminal, n_outcomes, draws)
             t += 1
@@ -57,6 +57,7 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
             phi_next = terminal_potential if terminated else phi_s[s2]
             shaped, delta, _ = shaping.shaped_td(scheme, r, gamma, False, phi_s[s], phi_next,
                                                  0.0, 0.0, 0.0, Q[o, a], v_next)
+            diagnostics.add(sums, ep, delta, v_o, diagnostics.entropy(probs), shaped - r)
             Q[o, a] += lr * delta
             if trace_o.size > 0:
                 trace_o[k] = o
@@ -136,6 +137,19 @@ def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     return evaluation_.greedy_table_policy(result.params["Q"]), lambda a: a
 
 
+def values(run, result: RunResult) -> np.ndarray:
+    """The soft value alpha log sum_a exp(Q(o, a) / alpha) per observation."""
+    Q, alpha = result.params["Q"], run.algo.alpha
+    top = Q.max(axis=1)
+    return top + alpha * np.log(np.exp((Q - top[:, None]) / alpha).sum(axis=1))
+
+
+def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+    """The Boltzmann policy softmax(Q / alpha) of a finished run, sampled with ``rng``."""
+    probs = evaluation_.softmax_rows(result.params["Q"], run.algo.alpha)
+    return evaluation_.sampled_table_policy(probs, rng), lambda a: a
+
+
 def _train(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
            record: bool = False) -> RunResult:
     env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
@@ -158,21 +172,23 @@ def _train(run, on_progress: Callable[[int], None] | None = None, terminal_poten
     k = 0
     m = model
     recorder = evaluation_.Recorder(run)
+    sums = diagnostics.zeros(episodes)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
                           m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps,
                           phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
-                          trace_o, trace_a, trace_dq, k)
+                          trace_o, trace_a, trace_dq, k, sums)
         if recorder.due(first + count):
             recorder.record(first + count, int(curve["length"][:first + count].sum()),
-                            evaluation_.greedy_table_policy(Q))
+                            evaluation_.greedy_table_policy(Q), policy=lambda: {"Q": Q.copy()})
         if on_progress is not None:
             on_progress(first + count)
     params = {"Q": Q}
     if record:
         params.update(trace_obs=trace_o[:k], trace_action=trace_a[:k], trace_dq=trace_dq[:k])
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table())
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table(),
+                     diagnostics=diagnostics.means(sums, curve["length"]), snapshots=recorder.snapshots)
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
@@ -198,6 +214,8 @@ def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_p
         Q += np.array([init(obs, {}) for obs in range(n_obs)])[:, None]  # phi per observation (info unknown)
     probs, spare = np.empty(n_actions), np.empty(n_actions)
     boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
+    add, entropy = diagnostics.add.py_func, diagnostics.entropy.py_func
+    sums = diagnostics.zeros(episodes)
     code = shaping.scheme_id(scheme.name)
     curve = zero_curve(episodes)
     recorder = evaluation_.Recorder(run)
@@ -208,13 +226,14 @@ def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_p
         ret, shaped_ret, t = 0.0, 0.0, 0
         phi = pot(o, info) if pot is not None else 0.0
         while True:
-            boltzmann(Q, o, algo.alpha, probs)
+            v_o = boltzmann(Q, o, algo.alpha, probs)
             a = sample(probs, rng.random())
             o2, r, terminated, truncated, info = gym_env.step(a)
             t += 1
             v_next = 0.0 if terminated else boltzmann(Q, o2, algo.alpha, spare)
             phi_next = terminal_potential if terminated else (pot(o2, info) if pot is not None else 0.0)
             shaped, delta, _ = rule(code, float(r), algo.gamma, False, phi, phi_next, 0.0, 0.0, 0.0, Q[o, a], v_next)
+            add(sums, ep, delta, v_o, entropy(probs), shaped - r)
             Q[o, a] += algo.lr * delta
             ret += r
             shaped_ret += shaped
@@ -223,10 +242,12 @@ def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_p
             o, phi = o2, phi_next
         set_row(curve, ep, ret, shaped_ret, t, terminated)
         if recorder.due(ep + 1):
-            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q))
+            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q),
+                            policy=lambda: {"Q": Q.copy()})
         progress.update(ep + 1)
     gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q}, evaluation=recorder.table())
+    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q}, evaluation=recorder.table(),
+                     diagnostics=diagnostics.means(sums, curve["length"]), snapshots=recorder.snapshots)
 
 
 def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,

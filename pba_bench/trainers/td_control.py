@@ -42,7 +42,7 @@ from pba_bench.config import EXPLORATIONS, Q_INITS, TdControlConfig
 from pba_bench.envs import registry
 from pba_bench.envs import tabular
 from pba_bench.errors import ConfigError
-from pba_bench.trainers import evaluation as evaluation_
+from pba_bench.trainers import diagnostics, evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.episodes import Progress
 from pba_bench.trainers.result import RunResult, set_row, zero_curve
@@ -84,6 +84,17 @@ def first_argmax(values):
 
 
 @numba.njit(cache=True)
+def greedy_floor(values):
+    """The least of the acting values ``values[0, :]`` that counts as greedy: within ``TIE_RTOL`` of
+    the largest (relative, at least absolute)."""
+    m = values[0, 0]
+    for b in range(1, values.shape[1]):
+        if values[0, b] > m:
+            m = values[0, b]
+    return m - TIE_RTOL * max(1.0, abs(m))
+
+
+@numba.njit(cache=True)
 def choose(values, exploration, epsilon, temperature, rng, probs):
     """An action from the acting values ``values[0, :]``: epsilon-greedy (two uniforms: u < epsilon
     explores with the action floor(v * n); else the floor(v * m)-th of the m greedy actions, those
@@ -96,11 +107,7 @@ def choose(values, exploration, epsilon, temperature, rng, probs):
     v = rng.random()
     if u < epsilon:
         return min(int(v * n), n - 1)
-    m = values[0, 0]
-    for b in range(1, n):
-        if values[0, b] > m:
-            m = values[0, b]
-    low = m - TIE_RTOL * max(1.0, abs(m))
+    low = greedy_floor(values)
     ties = 0
     for b in range(n):
         if values[0, b] >= low:
@@ -112,6 +119,25 @@ def choose(values, exploration, epsilon, temperature, rng, probs):
                 return b
             pick -= 1
     return n - 1
+
+
+@numba.njit(cache=True)
+def behaviour_entropy(values, exploration, epsilon, temperature, probs):
+    """The entropy (nats) of the distribution ``choose`` draws from at the acting values ``values[0, :]``:
+    softmax(values / temperature), or epsilon / n on every action plus (1 - epsilon) / m on each of
+    the m greedy ones (``probs``: scratch)."""
+    n = values.shape[1]
+    if exploration == BOLTZMANN:
+        boltzmann_row(values, 0, temperature, probs)
+        return diagnostics.entropy(probs)
+    low = greedy_floor(values)
+    ties = 0
+    for b in range(n):
+        if values[0, b] >= low:
+            ties += 1
+    for b in range(n):
+        probs[b] = epsilon / n + ((1.0 - epsilon) / ties if values[0, b] >= low else 0.0)
+    return diagnostics.entropy(probs)
 
 
 @numba.njit(cache=True)
@@ -162,10 +188,11 @@ def _act(T, s, o, scheme, weight, rule, eps, rng, vals, probs):
 
 @numba.njit(cache=True)
 def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length, reached, start_greedy, first_start,
-                  trace, k):
+                  trace, k, sums):
     n_actions = T.Q.shape[1]
     vals = np.empty((1, n_actions))
     probs = np.empty(n_actions)
+    spare = np.empty(n_actions)
     learned = R.scheme >= DPBA
     code = td_code(R.scheme)
     for ep in range(first, first + count):
@@ -176,6 +203,7 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
             first_start[0] = s
         o = M.obs_of[s]
         a = _act(T, s, o, R.scheme, w, R, eps, rng, vals, probs)
+        h = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
         phi_prev = 0.0
         ret = 0.0
         shaped_ret = 0.0
@@ -186,8 +214,10 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
             t += 1
             o2 = M.obs_of[s2]
             a2 = 0
+            h2 = 0.0
             if not terminated and (R.sarsa or learned):
                 a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
+                h2 = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
             dphi = 0.0
             if learned:
                 phi_now = T.Phi[o, a]  # Phi_t(s, a)
@@ -211,6 +241,7 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
                 phi_next_sa = T.phi_sa[s2, b]
             shaped, delta, _ = shaping.shaped_td(code, r, R.gamma, terminated, T.phi_s[s], T.phi_s[s2], phi_now,
                                                  phi_next_sa, phi_prev, T.Q[o, a], T.Q[o2, b])
+            diagnostics.add(sums, ep, delta, diagnostics.row_max(T.Q, o), h, shaped - r)
             dq = R.lr * delta
             T.Q[o, a] += dq
             if trace.obs.size > 0:
@@ -225,8 +256,9 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
                 break
             if not (R.sarsa or learned):
                 a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
+                h2 = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
             phi_prev = T.phi_sa[s, a]
-            s, o, a = s2, o2, a2
+            s, o, a, h = s2, o2, a2, h2
         env_return[ep] = ret
         shaped_return[ep] = shaped_ret
         length[ep] = t
@@ -335,18 +367,20 @@ def train_run(run, on_progress: Callable[[int], None] | None = None, record: boo
     chunk = max(1, -(-run.episodes // CHUNKS))
     recorder = evaluation_.Recorder(run)
     first_start = np.zeros(1, np.int64)  # the state the run's first episode starts in
+    sums = diagnostics.zeros(run.episodes)
     k = 0
     for first, count in evaluation_.segments(run.episodes, chunk, recorder.plan):
         k = _run_episodes(T, M, rule, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
-                          curve["reached_goal"], curve[START_GREEDY], first_start, trace, k)
+                          curve["reached_goal"], curve[START_GREEDY], first_start, trace, k, sums)
         done = first + count
         if recorder.due(done):
             xi = episode_rates.py_func(rule, done)[1]
             recorder.record(done, int(curve["length"][:done].sum()), evaluation_.greedy_table_policy(
-                _acting_table(Q, T.Phi, phi_obs_sa, rule.scheme, rule.corrected, xi)))
+                _acting_table(Q, T.Phi, phi_obs_sa, rule.scheme, rule.corrected, xi)),
+                policy=lambda done=done: _params(run, rule, Q, T.Phi, phi_obs_sa, done))
         if on_progress is not None:
             on_progress(done)
-    return _result(run, rule, curve, Q, T.Phi, phi_obs_sa, recorder,
+    return _result(run, rule, curve, Q, T.Phi, phi_obs_sa, recorder, sums,
                    dict(trace_obs=trace.obs[:k], trace_action=trace.action[:k], trace_dq=trace.dq[:k],
                         trace_dphi=trace.dphi[:k]) if record else {})
 
@@ -357,19 +391,52 @@ def _zero_curve(episodes: int) -> dict[str, np.ndarray]:
     return curve
 
 
-def _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, extra) -> RunResult:
-    xi = episode_rates.py_func(rule, run.episodes)[1]
-    params = {"Q": Q, "acting": _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, xi), **extra}
+def _params(run, rule, Q, Phi, phi_obs_sa, done: int) -> dict:
+    """Q, the acting values the greedy policy plays after ``done`` episodes, and Phi (DPBA / PIES): copies."""
+    xi = episode_rates.py_func(rule, done)[1]
+    params = {"Q": Q.copy(), "acting": _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, xi)}
     if run.scheme.learned:
-        params["Phi"] = Phi
+        params["Phi"] = Phi.copy()
+    return params
+
+
+def _diagnostics(run, rule, curve, sums) -> dict[str, np.ndarray]:
+    """The per-episode means, with the episode's epsilon where it is scheduled (epsilon-greedy)."""
+    out = diagnostics.means(sums, curve["length"])
+    if run.algo.exploration == "epsilon_greedy":
+        out["exploration"] = np.array([episode_rates.py_func(rule, ep)[0] for ep in range(run.episodes)])
+    return out
+
+
+def _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, sums, extra) -> RunResult:
+    params = {**_params(run, rule, Q, Phi, phi_obs_sa, run.episodes), **extra}
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table(),
-                     extra_columns=(START_GREEDY,))
+                     extra_columns=(START_GREEDY,), diagnostics=_diagnostics(run, rule, curve, sums),
+                     snapshots=recorder.snapshots)
 
 
 def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run: the first argmax of its acting values per
     observation (and the identity for the env's actions)."""
     return evaluation_.greedy_table_policy(result.params["acting"]), lambda a: a
+
+
+def values(run, result: RunResult) -> np.ndarray:
+    """max_a of the acting values per observation (what the greedy policy maximises)."""
+    return result.params["acting"].max(axis=1)
+
+
+def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+    """The behaviour policy of a finished run's acting values, sampled with ``rng``: epsilon-greedy
+    at ``algo.epsilon_final`` (ties shared as in training) or Boltzmann at ``algo.temperature``."""
+    acting = result.params["acting"]
+    algo = run.algo
+    if algo.exploration == "boltzmann":
+        probs = evaluation_.softmax_rows(acting, algo.temperature)
+    else:
+        ties = acting >= np.array([greedy_floor.py_func(acting[o:o + 1]) for o in range(len(acting))])[:, None]
+        probs = algo.epsilon_final / acting.shape[1] + (1.0 - algo.epsilon_final) * ties / ties.sum(axis=1, keepdims=True)
+    return evaluation_.sampled_table_policy(probs, rng), lambda a: a
 
 
 def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
@@ -393,6 +460,8 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
     act_values, argmax, pick = acting_values.py_func, first_argmax.py_func, choose.py_func
     rule_td, rates, weight_of = shaping.shaped_td.py_func, episode_rates.py_func, acting_weight.py_func
     code, learned = td_code.py_func(rule.scheme), scheme.learned
+    add, row_max, entropy_of = diagnostics.add.py_func, diagnostics.row_max.py_func, behaviour_entropy.py_func
+    sums, spare = diagnostics.zeros(run.episodes), np.empty(n_actions)
 
     def phi(kind, o, info, a=None):  # this scheme's potential (0 if it takes the other kind, or none)
         if pot is None or pot.kind != kind:
@@ -422,14 +491,16 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
         eps, xi = rates(rule, ep)
         w = weight_of(rule.scheme, rule.corrected, xi)
         a = act(o, info, w, eps)
+        h = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
         phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
         while True:
             info_s = info
             o2, r, terminated, truncated, info = gym_env.step(a)
             t += 1
-            a2 = 0
+            a2, h2 = 0, 0.0
             if not terminated and (rule.sarsa or learned):
                 a2 = act(o2, info, w, eps)
+                h2 = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
             if learned:
                 phi_now = Phi[o, a]
                 if rule.scheme == DPBA or xi > 0.0:
@@ -456,6 +527,7 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
             phi_next = 0.0 if terminated else phi("state", o2, info)
             shaped, delta, _ = rule_td(code, float(r), rule.gamma, terminated, phi("state", o, info_s), phi_next,
                                        phi_now, phi_next_sa, phi_prev, Q[o, a], Q[o2, b])
+            add(sums, ep, delta, row_max(Q, o), h, shaped - r)
             Q[o, a] += rule.lr * delta
             ret += r
             shaped_ret += shaped
@@ -463,8 +535,9 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
                 break
             if not (rule.sarsa or learned):
                 a2 = act(o2, info, w, eps)
+                h2 = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
             phi_prev = phi("action", o, info_s, a)
-            o, a = o2, a2
+            o, a, h = o2, a2, h2
         set_row(curve, ep, ret, shaped_ret, t, terminated)
         if rule.scheme == AHEAD:
             act_values(Q, start_obs, row(start_obs, start_info), 0, 1.0, vals)
@@ -473,7 +546,8 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
         curve[START_GREEDY][ep] = argmax(vals)
         if recorder.due(ep + 1):
             recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(
-                _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, rates(rule, ep + 1)[1])))
+                _acting_table(Q, Phi, phi_obs_sa, rule.scheme, rule.corrected, rates(rule, ep + 1)[1])),
+                policy=lambda ep=ep: _params(run, rule, Q, Phi, phi_obs_sa, ep + 1))
         progress.update(ep + 1)
     gym_env.close()
-    return _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, {})
+    return _result(run, rule, curve, Q, Phi, phi_obs_sa, recorder, sums, {})

@@ -1,0 +1,109 @@
+"""A run's saved policy: the files ``pba-bench-eval`` loads, in the run directory beside its record.
+
+A learner whose ``RunResult.params`` hold its final parameters (tabular tables; ``ac_nn``'s actor
+and critic) is saved as ``policy.npz``: one ``.npy`` member per array, in a zip with fixed
+timestamps, so that the same parameters always give the same bytes. A learner that saves itself
+(SB3: ``model.zip``) returns its files in ``RunResult.saved``. Snapshots (``save_every``) go to
+``snapshots/<episode>/`` in the same form. A saved policy is not part of a run's record: a run is
+complete without one, and a retrain in place removes the old one first (``remove``).
+"""
+
+from __future__ import annotations
+
+import io
+import shutil
+import zipfile
+from pathlib import Path
+
+import numpy as np
+
+from pba_bench import files
+from pba_bench.errors import DamagedRunError
+
+POLICY = "policy.npz"
+OWN_FILES = ("model.zip",)  # what a learner that saves itself writes (SB3)
+SNAPSHOTS = "snapshots"
+_FIXED_TIME = (1980, 1, 1, 0, 0, 0)
+
+
+def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
+    """``numpy.savez`` of ``arrays`` (in key order) with fixed member timestamps: equal arrays, equal bytes."""
+    buf = io.BytesIO()
+    with zipfile.ZipFile(buf, "w", compression=zipfile.ZIP_STORED) as zf:
+        for name, array in arrays.items():
+            member = io.BytesIO()
+            np.lib.format.write_array(member, np.asarray(array), allow_pickle=False)
+            zf.writestr(zipfile.ZipInfo(f"{name}.npy", date_time=_FIXED_TIME), member.getvalue())
+    return buf.getvalue()
+
+
+def files_of(content: dict) -> dict[str, bytes]:
+    """The files of one saved policy: a learner's own (values are bytes) or ``policy.npz`` of arrays."""
+    if content and all(isinstance(v, bytes) for v in content.values()):
+        return dict(content)
+    return {POLICY: npz_bytes(content)}
+
+
+def final_content(result) -> dict:
+    """What a finished run saves: its learner's own files, else its final parameters (may be empty)."""
+    return result.saved or result.params
+
+
+def remove(run_dir: Path) -> None:
+    """Delete a saved policy and its snapshots (before a run is retrained in place)."""
+    run_dir = Path(run_dir)
+    for name in (POLICY, *OWN_FILES):
+        (run_dir / name).unlink(missing_ok=True)
+    if (run_dir / SNAPSHOTS).is_dir():
+        shutil.rmtree(run_dir / SNAPSHOTS)
+
+
+def write(run_dir: Path, result) -> list[Path]:
+    """Write the final policy and the snapshots of ``result`` atomically; the paths written."""
+    run_dir = Path(run_dir)
+    written = []
+    places = [(run_dir, final_content(result))] + [(run_dir / SNAPSHOTS / str(ep), content)
+                                                   for ep, content in sorted(result.snapshots.items())]
+    for folder, content in places:
+        if not content:
+            continue
+        folder.mkdir(parents=True, exist_ok=True)
+        for name, data in files_of(content).items():
+            files.write_atomic(folder / name, data)
+            written.append(folder / name)
+    return written
+
+
+def folder_of(run_dir: Path, snapshot: int | None = None) -> Path:
+    """Where a run's final policy (``snapshot`` None) or its snapshot after that many episodes lies."""
+    return Path(run_dir) if snapshot is None else Path(run_dir) / SNAPSHOTS / str(snapshot)
+
+
+def exists(run_dir: Path, snapshot: int | None = None) -> bool:
+    """Whether a saved policy is there."""
+    folder = folder_of(run_dir, snapshot)
+    return any((folder / name).is_file() for name in (POLICY, *OWN_FILES))
+
+
+def load(run_dir: Path, snapshot: int | None = None) -> dict:
+    """The saved content: ``policy.npz``'s arrays by name, or a learner's own files as bytes;
+    ``DamagedRunError`` if there is none or it is unreadable."""
+    folder = folder_of(run_dir, snapshot)
+    own = {name: (folder / name).read_bytes() for name in OWN_FILES if (folder / name).is_file()}
+    if own:
+        return own
+    try:
+        with np.load(folder / POLICY, allow_pickle=False) as npz:
+            return {k: npz[k] for k in npz.files}
+    except FileNotFoundError:
+        where = f"snapshot {snapshot} in {SNAPSHOTS}/" if snapshot is not None else "saved policy"
+        raise DamagedRunError(f"{run_dir}: no {where} ({POLICY} or {', '.join(OWN_FILES)}); train it again "
+                              f"with save_policy=true") from None
+    except (OSError, ValueError, zipfile.BadZipFile) as exc:
+        raise DamagedRunError(f"{folder / POLICY} unreadable ({type(exc).__name__})") from None
+
+
+def sizes(run_dir: Path) -> dict[str, int]:
+    """Bytes of each saved-policy file in a run directory (snapshots not counted)."""
+    return {name: (Path(run_dir) / name).stat().st_size for name in (POLICY, *OWN_FILES)
+            if (Path(run_dir) / name).is_file()}
