@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # The README's "Look at a run": look-back PBA on the gridworld, its saved policy played 100 times and
 # drawn as a policy map; the one committed study that keeps its policy (--keep-policies).
-#   bash scripts/look.sh            (measured: ~10 s on 2 cores)
+#   bash scripts/look.sh            (measured: 9 s on 2 cores)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-outputs/look}
