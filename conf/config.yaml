@@ -23,6 +23,7 @@ eval_episodes: 10                  # episodes per evaluation point
 save_policy: true                  # the final policy beside the record (policy.npz / model.zip), for pba-bench-eval
 save_every: 0                      # > 0: policy snapshots every this many episodes (snapshots/<episode>/)
 logger: none                       # none | tensorboard: per-episode curve and diagnostics scalars (TensorBoard)
+diagnostics: true                  # diagnostics.csv: per-episode mean |TD error|, value, entropy, |F|, gradient norms
 
 hydra:
   callbacks:
@@ -36,4 +37,4 @@ hydra:
   job:
     config:
       override_dirname:
-        exclude_keys: [name, progress, resume, batch_size, batch_spec, save_policy, save_every, logger]
+        exclude_keys: [name, progress, resume, batch_size, batch_spec, save_policy, save_every, logger, diagnostics]

@@ -218,7 +218,8 @@ def make_run(cfg) -> Run:
     env, scheme, algo = check(cfg)
     return Run(env=env, env_spec=registry.spec(env.name), scheme=scheme, algo=algo, algo_spec=algos.spec(algo.name),
                seed=int(cfg.seed), episodes=int(cfg.episodes),
-               evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes), int(cfg.save_every) if cfg.save_policy else 0),
+               evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes), int(cfg.save_every) if cfg.save_policy else 0,
+                               bool(cfg.diagnostics)),
                task=cfg.task, config=cfg)
 
 

@@ -138,6 +138,7 @@ class Config:
     save_policy: bool = True  # the final policy (policy.npz, or SB3's model.zip) for pba-bench-eval
     save_every: int = 0  # > 0: also a policy snapshot every this many episodes (snapshots/<episode>/)
     logger: str = "none"  # none | tensorboard: every curve and diagnostics column as TensorBoard scalars
+    diagnostics: bool = True  # diagnostics.csv: per-episode means of the updates' TD error, value, entropy, |F| ...
 
 
 def register_configs() -> None:

@@ -18,7 +18,8 @@ from pba_bench.trainers import registry as algos
 from pba_bench.trainers.result import columns_for
 
 # Keys that name or present a run but never change what it computes.
-NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec", "save_policy", "save_every", "logger")
+NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec", "save_policy", "save_every", "logger",
+                   "diagnostics")
 
 
 def result_config(cfg: DictConfig | dict) -> dict:

@@ -8,7 +8,8 @@ compiled soft-Q, against the same plain loop; neural AC-PBA at N agents (agent-s
 trainer vs the torch batched trainer it replaced (``scripts/ac_nn_torch.py``), vs the plain
 single-agent gymnasium loop and vs Stable-Baselines3's A2C on mountain car (``pip install -e
 ".[bench]"``; the SB3 rows are skipped without it), and fused vs torch on CartPole-v1 (a
-categorical head, one gymnasium env per agent). Ends with FLOPs and bytes per agent-step and the
+categorical head, one gymnasium env per agent); what the per-update diagnostics cost (each
+compiled loop and the fused trainer with ``diagnostics`` on vs off). Ends with FLOPs and bytes per agent-step and the
 fraction of the core's measured float32 GEMM peak the fused trainer reaches.
 """
 
@@ -25,7 +26,7 @@ from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs.gym_env import GymConfig
 import ac_nn_torch  # noqa: E402  (beside this script: the torch baseline)
-from pba_bench.trainers import ac_nn, ac_tabular, soft_q, td_control
+from pba_bench.trainers import ac_nn, ac_tabular, evaluation, soft_q, td_control
 from pba_bench.trainers import run as run_
 
 
@@ -57,6 +58,43 @@ def bench_tabular(quick: bool) -> list[tuple[str, float, str, float]]:
                                                                      ref_episodes))
         rows.append((f"tabular {name} (back), compiled", fast, "plain Python loop", fast / ref))
         rows.append((f"tabular {name} (back), plain Python loop", ref, "-", 1.0))
+    return rows
+
+
+def best_of_three(fn, *args) -> float:
+    """The best env steps/s of three identical calls (results: one RunResult or a list of them)."""
+    best = 0.0
+    for _ in range(3):
+        tic = time.perf_counter()
+        result = fn(*args)
+        wall = time.perf_counter() - tic
+        steps = sum(r.env_steps for r in result) if isinstance(result, list) else result.env_steps
+        best = max(best, steps / wall)
+    return best
+
+
+def bench_diagnostics(quick: bool) -> list[tuple[str, float, str, float]]:
+    """What the per-update diagnostics cost: each compiled loop and the fused trainer with
+    ``diagnostics`` on (the default) against the same run with it off, best of three each."""
+    env, episodes = PuddleJumpConfig(), 300 if quick else 3000
+    off, on = evaluation.Plan(diagnostics=False), evaluation.Plan()
+    cases = {
+        "tabular AC-PBA (back)": lambda plan: ac_tabular.train(env, "back", AcTabularConfig(), 0, episodes,
+                                                               evaluation=plan),
+        "tabular soft-Q (pbrs)": lambda plan: soft_q.train(env, "pbrs", SoftQConfig(), 0, episodes // 10,
+                                                           evaluation=plan),
+        **{f"tabular {name} (back)": (lambda plan, name=name: td_control.train_run(
+            run_.of(env, "back", TdControlConfig(name=name), 0, episodes, plan))) for name in ("q_learning", "sarsa")},
+        "mountain car, fused N=10": lambda plan: ac_nn.train_batch(
+            MountainCarConfig(), [ac_nn.Member("back", AcNNConfig(), s) for s in range(10)], 1 if quick else 3,
+            evaluation=plan),
+    }
+    rows = []
+    for name, train in cases.items():
+        train(off)  # compile
+        without, with_ = best_of_three(train, off), best_of_three(train, on)
+        rows.append((f"{name}, diagnostics=false", without, "-", 1.0))
+        rows.append((f"{name}, diagnostics on", with_, "diagnostics=false", with_ / without))
     return rows
 
 
@@ -170,7 +208,7 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()} "
           f"numpy {np.__version__}")
-    rows = bench_tabular(args.quick) + bench_neural(args.quick)
+    rows = bench_tabular(args.quick) + bench_neural(args.quick) + bench_diagnostics(args.quick)
     width = max(len(r[0]) for r in rows)
     print(f"{'trainer':<{width}}  {'env steps/s':>12}  ratio vs baseline")
     for name, sps, baseline, ratio in rows:

@@ -253,3 +253,35 @@ def test_td_controls_sampled_policy_is_its_behaviour_at_the_final_epsilon():
     assert (act(np.zeros(100, np.int64)) == 1).all()  # epsilon 0: the greedy action
     tied = act(np.ones(2000, np.int64))
     assert set(np.unique(tied)) == {0, 1} and abs((tied == 0).mean() - 0.5) < 0.04  # ties shared, as in training
+
+
+def test_the_loops_entropies_equal_minus_sum_p_log_p():
+    from scipy.stats import entropy
+
+    from pba_bench.trainers.tabular_policy import boltzmann_row
+
+    rng = np.random.default_rng(0)
+    probs = np.empty(5)
+    for temperature in (1.0, 0.3, 7.0):
+        table = rng.normal(scale=4.0, size=(3, 5))
+        soft = boltzmann_row.py_func(table, 1, temperature, probs)
+        got = diagnostics.softmax_entropy.py_func(table, 1, temperature, probs, soft)
+        assert got == pytest.approx(entropy(probs), rel=1e-12)
+    values = np.array([[1.0, 3.0, 3.0, -2.0, 0.5]])
+    for eps in (0.0, 0.2, 1.0):  # epsilon-greedy with a tie between two greedy actions
+        want = entropy([eps / 5 + ((1 - eps) / 2 if v == 3.0 else 0.0) for v in values[0]])
+        entropies = np.zeros(6)
+        td_control.epsilon_entropies.py_func(eps, entropies)
+        got = td_control.behaviour_entropy.py_func(values, 0, 1.0, probs, entropies)
+        assert got == pytest.approx(want, rel=1e-12, abs=1e-15)
+
+
+@pytest.mark.parametrize("overrides", [[], ["algo=q_learning"], ["algo=soft_q", "scheme=pbrs"],
+                                       ["env=cartpole", "algo=ac_nn", "episodes=3", "algo.hidden=[4]"]])
+def test_diagnostics_false_records_none_and_trains_the_same_bytes(tmp_path, overrides):
+    on = train(tmp_path, ["episodes=6", *overrides], "on")
+    off = train(tmp_path, ["episodes=6", *overrides, "diagnostics=false"], "off")
+    assert (on / files.DIAGNOSTICS).is_file() and not (off / files.DIAGNOSTICS).exists()
+    assert files.curve_bytes(on) == files.curve_bytes(off)
+    assert saved.load(on).keys() == saved.load(off).keys()
+    assert all(np.array_equal(v, saved.load(off)[k]) for k, v in saved.load(on).items())

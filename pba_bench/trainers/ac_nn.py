@@ -311,8 +311,9 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     state_groups, action_groups = _potential_groups(schemes, "state"), _potential_groups(schemes, "action")
     ahead = codes == shaping.AHEAD
     envs = _env_batch(env, env_spec, [r.seed for r in runs], head)
+    recording = any(r.evaluation.diagnostics for r in runs)  # one kernel call serves the batch
     book = episodes_.Lockstep(n, episodes, env_spec.episode_stats(n), envs.reset,
-                              [evaluation_.Recorder(r) for r in runs], diagnostics_.NEURAL)
+                              [evaluation_.Recorder(r) for r in runs], diagnostics_.NEURAL if recording else ())
     agents = fused.Agents(codes, np.array([r.algo.gamma for r in runs], dtype=np.float64),
                           np.array([r.algo.lr_actor for r in runs], dtype=p.dtype),
                           np.array([r.algo.lr_critic for r in runs], dtype=p.dtype), book.active)
@@ -322,7 +323,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     policy_acts = np.zeros_like(acts)  # the policy's activations where each agent's action was drawn
     g, spare, grad = np.zeros((n, nets.width), p.dtype), np.zeros((n, 2, nets.width), p.dtype), np.zeros_like(p)
     shaped, diverged = np.zeros(n), np.zeros(n, dtype=np.bool_)
-    diag = np.zeros((n, fused.DIAGNOSTICS))
+    diag = np.zeros((n, fused.DIAGNOSTICS if recording else 0))
     everyone = np.arange(n)
 
     def draw(x: np.ndarray, agents_: np.ndarray, into: np.ndarray) -> np.ndarray:
@@ -374,7 +375,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         if diverged.any():
             book.diverge(diverged, envs.elapsed)
 
-        book.accumulate(reward, shaped, obs2, env_action, diag)
+        book.accumulate(reward, shaped, obs2, env_action, diag if recording else None)
         restarted = book.end_episodes(term, trunc, envs.elapsed, evaluate)
         obs = envs.observe()
         x = encode(obs)
@@ -388,7 +389,11 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
 
     if hasattr(envs, "close"):
         envs.close()
-    return book.results(nets.actor_critic)
+    results = book.results(nets.actor_critic)
+    for run, result in zip(runs, results):
+        if not run.evaluation.diagnostics:
+            result.diagnostics = None
+    return results
 
 
 def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, episodes: int,

@@ -91,8 +91,10 @@ def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length
             shaped, delta, tgt = shaping.shaped_td(
                 scheme, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
                 phi_prev, V[o], V[o2], phi_terminal)
-            boltzmann_row(theta, o, 1.0, probs)
-            diagnostics.add(sums, ep, delta, V[o], diagnostics.entropy(probs), shaped - r)
+            v_pi = boltzmann_row(theta, o, 1.0, probs)
+            if sums.shape[0] > 0:
+                diagnostics.add(sums, ep, delta, V[o], diagnostics.softmax_entropy(theta, o, 1.0, probs, v_pi),
+                                shaped - r)
             actor_critic_update(theta, V, o, a, tgt, delta, lr_actor, lr_critic, probs, actor_update)
             ret += r
             shaped_ret += shaped
@@ -138,7 +140,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     m = model
     steps = registry.time_limit(env)
     recorder = evaluation_.Recorder(run)
-    sums = diagnostics.zeros(episodes)
+    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
                       curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
@@ -209,8 +211,8 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
     sample = sample_action.py_func
     update = actor_critic_update.py_func
     rule = shaping.shaped_td.py_func
-    add, entropy = diagnostics.add.py_func, diagnostics.entropy.py_func
-    sums = diagnostics.zeros(episodes)
+    add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
+    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
 
     def phi(kind, o, info, a=None):  # this scheme's potential (0 if it uses the other kind)
         if pot is None or pot.kind != kind:
@@ -246,8 +248,9 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
             if on_step is not None:
                 on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
                              terminated=terminated, truncated=truncated, shaped_reward=shaped))
-            boltzmann(theta, o, 1.0, probs)
-            add(sums, ep, delta, V[o], entropy(probs), shaped - r)
+            v_pi = boltzmann(theta, o, 1.0, probs)
+            if sums.shape[0]:
+                add(sums, ep, delta, V[o], entropy(theta, o, 1.0, probs, v_pi), shaped - r)
             update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, actor_update)
             ret += r
             shaped_ret += shaped

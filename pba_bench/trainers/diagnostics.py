@@ -1,6 +1,8 @@
 """Per-update diagnostics: what a learner's updates computed, as one row per episode (``diagnostics.csv``).
 
-The loops only read what they already computed (the TD error, the value, the policy, F, the
+On by default (``diagnostics=true``); ``diagnostics=false`` skips them (measured by
+``scripts/bench.py``: 3-15 % of a compiled tabular step, 14 % of a fused neural one at N = 10). The loops only
+read what they already computed (the TD error, the value, the policy, F, the
 gradients), so a run's training bytes are the same with or without them (the trajectory tests
 compare curves and parameters as before). Per step a loop adds to an (episodes, k) array of sums
 in a fixed order (``add``); the means are the sums divided by the episode's length, in numpy.
@@ -22,8 +24,6 @@ Columns (a learner writes those it has, in this order):
 
 from __future__ import annotations
 
-import math
-
 import numba
 import numpy as np
 
@@ -42,12 +42,17 @@ def add(sums, ep, delta, value, entropy_, shaping):
 
 
 @numba.njit(cache=True)
-def entropy(probs):
-    """-sum p log p of a distribution (0 log 0 = 0), in nats."""
-    h = 0.0
-    for b in range(probs.shape[0]):
-        if probs[b] > 0.0:
-            h -= probs[b] * math.log(probs[b])
+def softmax_entropy(table, o, temperature, probs, soft_value):
+    """The entropy of softmax(table[o] / temperature) from what ``boltzmann_row`` computed (``probs``
+    and its return, the soft value m + temperature log z): log z - sum_b p_b (table[o, b] - m) /
+    temperature, with no logarithm per action (the loops call this at every step)."""
+    m = table[o, 0]
+    for b in range(1, table.shape[1]):
+        if table[o, b] > m:
+            m = table[o, b]
+    h = (soft_value - m) / temperature
+    for b in range(table.shape[1]):
+        h -= probs[b] * (table[o, b] - m) / temperature
     return h
 
 
@@ -61,12 +66,15 @@ def row_max(table, o):
     return m
 
 
-def zeros(episodes: int, columns: tuple[str, ...] = TABULAR) -> np.ndarray:
-    """The per-episode sums a loop fills (float64, one column per diagnostic)."""
-    return np.zeros((episodes, len(columns)))
+def zeros(episodes: int, on: bool = True, columns: tuple[str, ...] = TABULAR) -> np.ndarray:
+    """The per-episode sums a loop fills (float64, one column per diagnostic); no rows when not
+    ``on`` (``diagnostics=false``): the loops then compute nothing of them."""
+    return np.zeros((episodes if on else 0, len(columns)))
 
 
-def means(sums: np.ndarray, length: np.ndarray, columns: tuple[str, ...] = TABULAR) -> dict[str, np.ndarray]:
-    """Per-episode means (sums / the episode's updates) as named columns."""
+def means(sums: np.ndarray, length: np.ndarray, columns: tuple[str, ...] = TABULAR) -> dict[str, np.ndarray] | None:
+    """Per-episode means (sums / the episode's updates) as named columns; None without rows."""
+    if sums.shape[0] == 0:
+        return None
     steps = np.maximum(np.asarray(length, np.float64), 1.0)[:, None]
     return {name: sums[:, j] / steps[:, 0] for j, name in enumerate(columns)}

@@ -28,11 +28,13 @@ COLUMNS = ("episode", "env_steps", "return_mean", "return_std", "length_mean", "
 class Plan:
     """``every``: training episodes between evaluation points (0: no evaluation); ``episodes``: m per
     point; ``snapshot_every``: training episodes between saved policy snapshots (0: none; the
-    final policy is saved anyway)."""
+    final policy is saved anyway); ``diagnostics``: the loops record their per-episode
+    diagnostics (``pba_bench.trainers.diagnostics``)."""
 
     every: int = 0
     episodes: int = 10
     snapshot_every: int = 0
+    diagnostics: bool = True
 
     def evaluates(self, done: int, total: int) -> bool:
         """Whether an evaluation point falls after ``done`` of ``total`` training episodes: every

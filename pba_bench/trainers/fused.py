@@ -318,7 +318,8 @@ Scratch = namedtuple("Scratch", "acts acts2 policy_acts cached g spare grad")
 def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
     """One AC-PBA update of every active agent, in place; ``shaped[i]`` = r + F, ``diverged[i]`` set
     (and the update skipped) when the agent's loss term is not finite; ``diag[i]`` the update's
-    diagnostics (``DIAGNOSTICS``: read from what the update computed, never fed back).
+    diagnostics (``DIAGNOSTICS`` columns, read from what the update computed and never fed back;
+    a diag of no columns skips them).
     ``scratch.policy_acts[i]`` holds the policy's activations at s when ``scratch.cached[i]``
     (``sample`` computed them with these parameters)."""
     p, m, v = params
@@ -361,12 +362,13 @@ def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
         _backward(w, pi_w, pi_b, pi_sizes, pa, g[i], spare[i, 0], gr)
         g[i, 0] = -delta
         _backward(w, v_w, v_b, v_sizes, acts[i], g[i], spare[i, 0], gr)
-        diag[i, 0] = abs(delta)
-        diag[i, 1] = v_s
-        diag[i, 2] = _head_entropy(out, kind, n_act)
-        diag[i, 3] = abs(sh - reward[i])
-        diag[i, 4] = _norm(gr, 0, n_policy)
-        diag[i, 5] = _norm(gr, n_policy, gr.shape[0])
+        if diag.shape[1] > 0:  # (N, 0) with diagnostics=false: nothing computed
+            diag[i, 0] = abs(delta)
+            diag[i, 1] = v_s
+            diag[i, 2] = _head_entropy(out, kind, n_act)
+            diag[i, 3] = abs(sh - reward[i])
+            diag[i, 4] = _norm(gr, 0, n_policy)
+            diag[i, 5] = _norm(gr, n_policy, gr.shape[0])
         step_actor, step_critic = lr_actor[i] * inv_bc1, lr_critic[i] * inv_bc1
         for k in range(gr.shape[0]):
             gk = gr[k]

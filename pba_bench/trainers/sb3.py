@@ -84,6 +84,8 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     diagnostics = {"shaping_abs": np.array(recorder.shaping_abs[:episodes])}
     if exploration:
         diagnostics["exploration"] = np.array(exploration[:episodes])
+    if not run.evaluation.diagnostics:
+        diagnostics = None
     return RunResult(curve=curve, env_steps=int(curve["length"].sum()), evaluation=recorder_eval.table(),
                      diagnostics=diagnostics, saved=model_files(model), snapshots=recorder_eval.snapshots)
 

@@ -57,7 +57,8 @@ def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reach
             phi_next = terminal_potential if terminated else phi_s[s2]
             shaped, delta, _ = shaping.shaped_td(scheme, r, gamma, False, phi_s[s], phi_next,
                                                  0.0, 0.0, 0.0, Q[o, a], v_next)
-            diagnostics.add(sums, ep, delta, v_o, diagnostics.entropy(probs), shaped - r)
+            if sums.shape[0] > 0:
+                diagnostics.add(sums, ep, delta, v_o, diagnostics.softmax_entropy(Q, o, alpha, probs, v_o), shaped - r)
             Q[o, a] += lr * delta
             if trace_o.size > 0:
                 trace_o[k] = o
@@ -172,7 +173,7 @@ def _train(run, on_progress: Callable[[int], None] | None = None, terminal_poten
     k = 0
     m = model
     recorder = evaluation_.Recorder(run)
-    sums = diagnostics.zeros(episodes)
+    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
     for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
         k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
                           curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
@@ -214,8 +215,8 @@ def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_p
         Q += np.array([init(obs, {}) for obs in range(n_obs)])[:, None]  # phi per observation (info unknown)
     probs, spare = np.empty(n_actions), np.empty(n_actions)
     boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
-    add, entropy = diagnostics.add.py_func, diagnostics.entropy.py_func
-    sums = diagnostics.zeros(episodes)
+    add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
+    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
     code = shaping.scheme_id(scheme.name)
     curve = zero_curve(episodes)
     recorder = evaluation_.Recorder(run)
@@ -233,7 +234,8 @@ def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_p
             v_next = 0.0 if terminated else boltzmann(Q, o2, algo.alpha, spare)
             phi_next = terminal_potential if terminated else (pot(o2, info) if pot is not None else 0.0)
             shaped, delta, _ = rule(code, float(r), algo.gamma, False, phi, phi_next, 0.0, 0.0, 0.0, Q[o, a], v_next)
-            add(sums, ep, delta, v_o, entropy(probs), shaped - r)
+            if sums.shape[0]:
+                add(sums, ep, delta, v_o, entropy(Q, o, algo.alpha, probs, v_o), shaped - r)
             Q[o, a] += algo.lr * delta
             ret += r
             shaped_ret += shaped

@@ -31,6 +31,7 @@ gymnasium env (the oracle, and the trainer of finite envs without a model). Test
 
 from __future__ import annotations
 
+import math
 from collections import namedtuple
 from collections.abc import Callable
 
@@ -122,22 +123,33 @@ def choose(values, exploration, epsilon, temperature, rng, probs):
 
 
 @numba.njit(cache=True)
-def behaviour_entropy(values, exploration, epsilon, temperature, probs):
+def epsilon_entropies(epsilon, entropies):
+    """entropies[m] = the entropy (nats) of epsilon-greedy over n = len - 1 actions with m greedy
+    ones (epsilon / n on every action, (1 - epsilon) / m more on each greedy one), m = 1..n: once
+    per episode, so that a step looks its entropy up instead of taking logarithms."""
+    n = entropies.shape[0] - 1
+    other = epsilon / n
+    for m in range(1, n + 1):
+        greedy = other + (1.0 - epsilon) / m
+        h = -m * greedy * math.log(greedy)
+        if m < n and other > 0.0:
+            h -= (n - m) * other * math.log(other)
+        entropies[m] = h
+
+
+@numba.njit(cache=True)
+def behaviour_entropy(values, exploration, temperature, probs, entropies):
     """The entropy (nats) of the distribution ``choose`` draws from at the acting values ``values[0, :]``:
-    softmax(values / temperature), or epsilon / n on every action plus (1 - epsilon) / m on each of
-    the m greedy ones (``probs``: scratch)."""
-    n = values.shape[1]
+    softmax(values / temperature) (``probs``: scratch), or epsilon-greedy's with as many greedy
+    actions as ``choose`` counts (``entropies``: this episode's ``epsilon_entropies``)."""
     if exploration == BOLTZMANN:
-        boltzmann_row(values, 0, temperature, probs)
-        return diagnostics.entropy(probs)
+        return diagnostics.softmax_entropy(values, 0, temperature, probs, boltzmann_row(values, 0, temperature, probs))
     low = greedy_floor(values)
     ties = 0
-    for b in range(n):
+    for b in range(values.shape[1]):
         if values[0, b] >= low:
             ties += 1
-    for b in range(n):
-        probs[b] = epsilon / n + ((1.0 - epsilon) / ties if values[0, b] >= low else 0.0)
-    return diagnostics.entropy(probs)
+    return entropies[ties]
 
 
 @numba.njit(cache=True)
@@ -192,7 +204,8 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
     n_actions = T.Q.shape[1]
     vals = np.empty((1, n_actions))
     probs = np.empty(n_actions)
-    spare = np.empty(n_actions)
+    spare, entropies = np.empty(n_actions), np.zeros(n_actions + 1)
+    record = sums.shape[0] > 0
     learned = R.scheme >= DPBA
     code = td_code(R.scheme)
     for ep in range(first, first + count):
@@ -203,7 +216,10 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
             first_start[0] = s
         o = M.obs_of[s]
         a = _act(T, s, o, R.scheme, w, R, eps, rng, vals, probs)
-        h = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
+        h = 0.0
+        if record:
+            epsilon_entropies(eps, entropies)
+            h = behaviour_entropy(vals, R.exploration, R.temperature, spare, entropies)
         phi_prev = 0.0
         ret = 0.0
         shaped_ret = 0.0
@@ -217,7 +233,8 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
             h2 = 0.0
             if not terminated and (R.sarsa or learned):
                 a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
-                h2 = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
+                if record:
+                    h2 = behaviour_entropy(vals, R.exploration, R.temperature, spare, entropies)
             dphi = 0.0
             if learned:
                 phi_now = T.Phi[o, a]  # Phi_t(s, a)
@@ -241,7 +258,8 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
                 phi_next_sa = T.phi_sa[s2, b]
             shaped, delta, _ = shaping.shaped_td(code, r, R.gamma, terminated, T.phi_s[s], T.phi_s[s2], phi_now,
                                                  phi_next_sa, phi_prev, T.Q[o, a], T.Q[o2, b])
-            diagnostics.add(sums, ep, delta, diagnostics.row_max(T.Q, o), h, shaped - r)
+            if record:
+                diagnostics.add(sums, ep, delta, diagnostics.row_max(T.Q, o), h, shaped - r)
             dq = R.lr * delta
             T.Q[o, a] += dq
             if trace.obs.size > 0:
@@ -256,7 +274,8 @@ def _run_episodes(T, M, R, rng, first, count, env_return, shaped_return, length,
                 break
             if not (R.sarsa or learned):
                 a2 = _act(T, s2, o2, R.scheme, w, R, eps, rng, vals, probs)
-                h2 = behaviour_entropy(vals, R.exploration, eps, R.temperature, spare)
+                if record:
+                    h2 = behaviour_entropy(vals, R.exploration, R.temperature, spare, entropies)
             phi_prev = T.phi_sa[s, a]
             s, o, a, h = s2, o2, a2, h2
         env_return[ep] = ret
@@ -367,7 +386,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None, record: boo
     chunk = max(1, -(-run.episodes // CHUNKS))
     recorder = evaluation_.Recorder(run)
     first_start = np.zeros(1, np.int64)  # the state the run's first episode starts in
-    sums = diagnostics.zeros(run.episodes)
+    sums = diagnostics.zeros(run.episodes, run.evaluation.diagnostics)
     k = 0
     for first, count in evaluation_.segments(run.episodes, chunk, recorder.plan):
         k = _run_episodes(T, M, rule, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
@@ -403,7 +422,7 @@ def _params(run, rule, Q, Phi, phi_obs_sa, done: int) -> dict:
 def _diagnostics(run, rule, curve, sums) -> dict[str, np.ndarray]:
     """The per-episode means, with the episode's epsilon where it is scheduled (epsilon-greedy)."""
     out = diagnostics.means(sums, curve["length"])
-    if run.algo.exploration == "epsilon_greedy":
+    if out is not None and run.algo.exploration == "epsilon_greedy":
         out["exploration"] = np.array([episode_rates.py_func(rule, ep)[0] for ep in range(run.episodes)])
     return out
 
@@ -461,7 +480,8 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
     rule_td, rates, weight_of = shaping.shaped_td.py_func, episode_rates.py_func, acting_weight.py_func
     code, learned = td_code.py_func(rule.scheme), scheme.learned
     add, row_max, entropy_of = diagnostics.add.py_func, diagnostics.row_max.py_func, behaviour_entropy.py_func
-    sums, spare = diagnostics.zeros(run.episodes), np.empty(n_actions)
+    sums, spare, entropies = diagnostics.zeros(run.episodes, run.evaluation.diagnostics), np.empty(n_actions), \
+        np.zeros(n_actions + 1)
 
     def phi(kind, o, info, a=None):  # this scheme's potential (0 if it takes the other kind, or none)
         if pot is None or pot.kind != kind:
@@ -491,7 +511,8 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
         eps, xi = rates(rule, ep)
         w = weight_of(rule.scheme, rule.corrected, xi)
         a = act(o, info, w, eps)
-        h = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
+        epsilon_entropies.py_func(eps, entropies)
+        h = entropy_of(vals, rule.exploration, rule.temperature, spare, entropies)
         phi_prev, ret, shaped_ret, t = 0.0, 0.0, 0.0, 0
         while True:
             info_s = info
@@ -500,7 +521,7 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
             a2, h2 = 0, 0.0
             if not terminated and (rule.sarsa or learned):
                 a2 = act(o2, info, w, eps)
-                h2 = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
+                h2 = entropy_of(vals, rule.exploration, rule.temperature, spare, entropies)
             if learned:
                 phi_now = Phi[o, a]
                 if rule.scheme == DPBA or xi > 0.0:
@@ -527,7 +548,8 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
             phi_next = 0.0 if terminated else phi("state", o2, info)
             shaped, delta, _ = rule_td(code, float(r), rule.gamma, terminated, phi("state", o, info_s), phi_next,
                                        phi_now, phi_next_sa, phi_prev, Q[o, a], Q[o2, b])
-            add(sums, ep, delta, row_max(Q, o), h, shaped - r)
+            if sums.shape[0]:
+                add(sums, ep, delta, row_max(Q, o), h, shaped - r)
             Q[o, a] += rule.lr * delta
             ret += r
             shaped_ret += shaped
@@ -535,7 +557,7 @@ def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunR
                 break
             if not (rule.sarsa or learned):
                 a2 = act(o2, info, w, eps)
-                h2 = entropy_of(vals, rule.exploration, eps, rule.temperature, spare)
+                h2 = entropy_of(vals, rule.exploration, rule.temperature, spare, entropies)
             phi_prev = phi("action", o, info_s, a)
             o, a, h = o2, a2, h2
         set_row(curve, ep, ret, shaped_ret, t, terminated)
