@@ -223,6 +223,19 @@ def _backward(w, w_off, b_off, sizes, acts, g, spare, grad):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
+def _softmax_scale(out, n):
+    """(m, total) of logits out[:n]: the largest, and sum_j e**(out[j] - m) in j order."""
+    m = out[0]
+    for j in range(1, n):
+        if out[j] > m:
+            m = out[j]
+    total = 0.0
+    for j in range(n):
+        total += exp_(out[j] - m)
+    return m, total
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def _head(out, kind, n, action, dlp):
     """log pi(action) from the policy's outputs, and d log pi / d outputs into ``dlp``."""
     if kind == GAUSSIAN:
@@ -236,16 +249,9 @@ def _head(out, kind, n, action, dlp):
             dlp[n + d] = (z * z / (sigma * sigma * sigma) - 1.0 / sigma) * softplus_grad_(rho)
         return lp
     a = int(action[0])
-    m = out[0]
-    for j in range(1, n):
-        if out[j] > m:
-            m = out[j]
-    total = 0.0
+    m, total = _softmax_scale(out, n)
     for j in range(n):
-        dlp[j] = exp_(out[j] - m)
-        total += dlp[j]
-    for j in range(n):
-        dlp[j] = -dlp[j] / total
+        dlp[j] = -exp_(out[j] - m) / total
     dlp[a] += 1.0
     return out[a] - m - log_(total)
 
@@ -259,13 +265,7 @@ def _head_entropy(out, kind, n):
         for d in range(n):
             h += log_(softplus_(out[n + d]) + SIGMA_FLOOR) + 0.5 + HALF_LOG_2PI
         return h
-    m = out[0]
-    for j in range(1, n):
-        if out[j] > m:
-            m = out[j]
-    total = 0.0
-    for j in range(n):
-        total += exp_(out[j] - m)
+    m, total = _softmax_scale(out, n)
     log_total = log_(total)
     h = 0.0
     for j in range(n):
@@ -397,13 +397,7 @@ def sample(p, layout, x, agents, noise, acts, out_action):
             for d in range(n_act):
                 out_action[i, d] = out[d] + (softplus_(out[n_act + d]) + SIGMA_FLOOR) * noise[t, d]
         else:
-            m = out[0]
-            for j in range(1, n_act):
-                if out[j] > m:
-                    m = out[j]
-            total = 0.0
-            for j in range(n_act):
-                total += exp_(out[j] - m)
+            m, total = _softmax_scale(out, n_act)
             c = 0.0
             a = n_act - 1
             for j in range(n_act - 1):
