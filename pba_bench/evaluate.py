@@ -25,7 +25,6 @@ import numpy as np
 from pba_bench import build, files
 from pba_bench.errors import ConfigError, DamagedRunError, EvalError
 from pba_bench.trainers import evaluation, saved
-from pba_bench.trainers.result import RunResult
 
 VIDEOS = "videos"
 POLICY_MAP = "policy_map.png"
@@ -61,11 +60,9 @@ def load_run(run_dir: Path, snapshot: int | None = None):
             f"saved policy ({saved.POLICY} or {', '.join(saved.OWN_FILES)})"
         raise EvalError(f"{run_dir}: no {what}; train the run again with save_policy=true")
     try:
-        content = saved.load(run_dir, snapshot)
+        return run, saved.as_result(saved.load(run_dir, snapshot))
     except DamagedRunError as exc:
         raise EvalError(str(exc)) from None
-    own = all(isinstance(v, bytes) for v in content.values())
-    return run, RunResult(curve={}, env_steps=0, params={} if own else content, saved=content if own else None)
 
 
 def policy_of(run, result, sample: bool, seed: int):

@@ -411,20 +411,24 @@ def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run's parameters (``params["actor"]``, ``["critic"]``): the argmax logit
     (Discrete) or the Gaussian's mean clipped to the bounds (Box), on raw observations; and the
     action head's map to what ``env.step`` takes."""
+    nets, encode, head = _saved_networks(run, result)
+    return deterministic_policy(nets, 0, encode, head), head.for_env
+
+
+def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, ActionHead]:
+    """(networks of one agent holding ``result.params``' actor and critic, the observation encoder,
+    the action head) of a finished run."""
     encode, obs_width, head = _layout(run.env, run.env_spec)
     nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
                      run.algo.dtype)
     nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
-    return deterministic_policy(nets, 0, encode, head), head.for_env
+    return nets, encode, head
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The stochastic policy of a finished run's parameters, sampled with ``rng``: mean + std * a
     standard normal, clipped to the bounds (Box), or the categorical (Discrete)."""
-    encode, obs_width, head = _layout(run.env, run.env_spec)
-    nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
-                     run.algo.dtype)
-    nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
+    nets, encode, head = _saved_networks(run, result)
 
     def act(obs: np.ndarray) -> np.ndarray:
         out = nets.policy_outputs(0, encode(obs))
@@ -489,13 +493,13 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
             phi_next_sa = 0.0 if term or code != shaping.AHEAD else phi("action", obs2, a2, info2)
             x = torch.stack([x_of(obs), x_of(obs2)])
             v = value(x)[:, 0]
-            logp = log_prob(head, policy(x[0]), a)
+            out = policy(x[0])
+            logp = log_prob(head, out, a)
             shaped, delta, target = shaping.shaped_td.py_func(
                 code, float(r), algo.gamma, float(term), phi_s, phi_next, phi_sa, phi_next_sa, phi_prev,
                 v[0].detach(), v[1].detach())
             opt_pi.zero_grad()
             opt_v.zero_grad()
-            out = policy(x[0])
             (-(delta * v[0]) - target * logp).backward()
             diag_sum += step_diagnostics(head, out, delta, v[0], float(shaped) - float(r), policy, value)
             opt_pi.step()

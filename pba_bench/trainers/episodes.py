@@ -95,8 +95,9 @@ class Lockstep:
             row = (self.ep_ret[i], self.ep_shaped[i], length, bool(term[i]), *self.stats.end(i, length))
             for column, value in zip(c, row):
                 c[column].append(value)
-            self.diag_rows[i].append(self.diag_sums[i] / max(length, 1))
-            self.diag_sums[i] = 0.0
+            if self.diag_columns:
+                self.diag_rows[i].append(self.diag_sums[i] / max(length, 1))
+                self.diag_sums[i] = 0.0
             self.ep_ret[i] = self.ep_shaped[i] = 0.0
             self.done[i] += 1
             self.steps_done[i] += length

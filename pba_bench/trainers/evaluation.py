@@ -140,10 +140,10 @@ def sampled_table_policy(probs: np.ndarray, rng: np.random.Generator) -> Callabl
 
 
 def softmax_rows(table: np.ndarray, temperature: float = 1.0) -> np.ndarray:
-    """softmax(table[o] / temperature) per row (max subtracted)."""
-    z = (table - table.max(axis=1, keepdims=True)) / temperature
-    e = np.exp(z)
-    return e / e.sum(axis=1, keepdims=True)
+    """softmax(table[o] / temperature) per row (``scipy.special.softmax``)."""
+    from scipy.special import softmax
+
+    return softmax(np.asarray(table, np.float64) / temperature, axis=1)
 
 
 def greedy_table_policy(table: np.ndarray) -> Callable[[np.ndarray], np.ndarray]:

@@ -19,6 +19,7 @@ import numpy as np
 
 from pba_bench import files
 from pba_bench.errors import DamagedRunError
+from pba_bench.trainers.result import RunResult
 
 POLICY = "policy.npz"
 OWN_FILES = ("model.zip",)  # what a learner that saves itself writes (SB3)
@@ -37,11 +38,21 @@ def npz_bytes(arrays: dict[str, np.ndarray]) -> bytes:
     return buf.getvalue()
 
 
+def own_files(content: dict) -> bool:
+    """Whether saved-policy content is a learner's own files (values are bytes), not arrays."""
+    return bool(content) and all(isinstance(v, bytes) for v in content.values())
+
+
 def files_of(content: dict) -> dict[str, bytes]:
     """The files of one saved policy: a learner's own (values are bytes) or ``policy.npz`` of arrays."""
-    if content and all(isinstance(v, bytes) for v in content.values()):
-        return dict(content)
-    return {POLICY: npz_bytes(content)}
+    return dict(content) if own_files(content) else {POLICY: npz_bytes(content)}
+
+
+def as_result(content: dict) -> RunResult:
+    """A ``RunResult`` holding saved content where a learner's ``greedy`` / ``sampler`` read it:
+    arrays as ``params``, a learner's own files as ``saved``."""
+    own = own_files(content)
+    return RunResult(curve={}, env_steps=0, params={} if own else content, saved=content if own else None)
 
 
 def final_content(result) -> dict:

@@ -39,7 +39,6 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     ``evaluation``: after each due episode, ``model.predict(obs, deterministic=True)`` on the
     evaluation envs (unshaped; the model as it is then, between its own updates).
     """
-    import stable_baselines3
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
@@ -67,11 +66,8 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
             progress.update(done)
             return done < episodes
 
-    cls = getattr(stable_baselines3, SB3_CLASSES[algo.name])
-    advice = {}
-    if run.scheme.name == "ahead":  # biased action selection: the learner's own class (registry.SB3_ADVISED)
-        cls = load(SB3_ADVISED[algo.name])
-        advice = {"potential": run.scheme.potential}
+    cls = model_class(run)
+    advice = {"potential": run.scheme.potential} if run.scheme.name == "ahead" else {}
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
@@ -97,14 +93,20 @@ def model_files(model) -> dict[str, bytes]:
     return {"model.zip": buf.getvalue()}
 
 
-def load_model(run, result):
-    """The SB3 model of a run's saved ``model.zip`` (``result.saved``), on the CPU (its learner's class)."""
+def model_class(run) -> type:
+    """The SB3 class a run trains: ``algo.name``'s, or its advised class under ``scheme=ahead``
+    (biased action selection, ``registry.SB3_ADVISED``)."""
     import stable_baselines3
 
-    advised = run.scheme.name == "ahead"
-    cls = load(SB3_ADVISED[run.algo.name]) if advised else getattr(stable_baselines3, SB3_CLASSES[run.algo.name])
-    model = cls.load(io.BytesIO(result.saved["model.zip"]), device="cpu")
-    if advised:  # biased action selection needs the run's potential back (it is not pickled)
+    if run.scheme.name == "ahead":
+        return load(SB3_ADVISED[run.algo.name])
+    return getattr(stable_baselines3, SB3_CLASSES[run.algo.name])
+
+
+def load_model(run, result):
+    """The SB3 model of a run's saved ``model.zip`` (``result.saved``), on the CPU (its learner's class)."""
+    model = model_class(run).load(io.BytesIO(result.saved["model.zip"]), device="cpu")
+    if run.scheme.name == "ahead":  # biased action selection needs the run's potential back (it is not pickled)
         model.potential = model.policy.potential = run.scheme.potential
     return model
 

@@ -140,9 +140,9 @@ def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
 
 def values(run, result: RunResult) -> np.ndarray:
     """The soft value alpha log sum_a exp(Q(o, a) / alpha) per observation."""
-    Q, alpha = result.params["Q"], run.algo.alpha
-    top = Q.max(axis=1)
-    return top + alpha * np.log(np.exp((Q - top[:, None]) / alpha).sum(axis=1))
+    from scipy.special import logsumexp
+
+    return run.algo.alpha * logsumexp(result.params["Q"] / run.algo.alpha, axis=1)
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
