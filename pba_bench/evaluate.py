@@ -56,9 +56,11 @@ def load_run(run_dir: Path, snapshot: int | None = None):
     if run.algo_spec.greedy is None:
         raise EvalError(f"{run_dir}: algo={run.algo.name} saves no policy pba-bench can load")
     if not saved.exists(run_dir, snapshot):
-        what = f"snapshot {snapshot} ({saved.SNAPSHOTS}/{snapshot}/)" if snapshot is not None else \
-            f"saved policy ({saved.POLICY} or {', '.join(saved.OWN_FILES)})"
-        raise EvalError(f"{run_dir}: no {what}; train the run again with save_policy=true")
+        if snapshot is not None:
+            raise EvalError(f"{run_dir}: no snapshot {snapshot} ({saved.SNAPSHOTS}/{snapshot}/); train the run again "
+                            f"with save_every=K, K a divisor of {snapshot} below the run's episodes")
+        raise EvalError(f"{run_dir}: no saved policy ({saved.POLICY} or {', '.join(saved.OWN_FILES)}); train the run "
+                        "again with save_policy=true")
     try:
         return run, saved.as_result(saved.load(run_dir, snapshot))
     except DamagedRunError as exc:

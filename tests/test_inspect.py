@@ -77,6 +77,7 @@ def test_a_saved_policy_is_not_part_of_completeness_and_a_retrain_removes_a_stal
     stale = tmp_path / "run" / saved.SNAPSHOTS / "3"
     stale.mkdir(parents=True)
     (stale / saved.POLICY).write_bytes(b"old")
+    (run_dir / saved.POLICY).write_bytes(b"old")  # a stale final policy too
     runner.run(compose(["episodes=5", "save_policy=false"]), run_dir)
     assert not saved.exists(run_dir) and not (run_dir / saved.SNAPSHOTS).exists()
 
