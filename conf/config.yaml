@@ -7,6 +7,7 @@ defaults:
   - scheme: back
   - _self_
   - setting: paper_text  # paper_text | authors_code: the authors' notebook's gridworld settings, see conf/setting/
+  - optional setting@_global_: ${setting}/${env}  # its file for this env: conf/setting/<setting>/<env>.yaml
   - experiment: null   # experiment=soft_q_equivalence | exact: a whole experiment, see conf/experiment/
   - override hydra/sweeper: pba
   - override hydra/job_logging: stdout

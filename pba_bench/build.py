@@ -163,8 +163,9 @@ def to_objects(cfg) -> tuple[Any, potentials.Scheme, Any]:
     """The (env, ``potentials.Scheme``, algo) instances of a validated config."""
     env = registry.spec(cfg.env.name).schema(**config.data(cfg.env))
     algo = algos.spec(cfg.algo.name).schema(**config.data(cfg.algo))
-    if hasattr(algo, "hidden"):
-        algo.hidden = tuple(algo.hidden)  # hashable and immutable inside a frozen Run
+    for key, value in vars(algo).items():  # lists (layer sizes) hashable and immutable inside a frozen Run
+        if isinstance(value, list):
+            setattr(algo, key, tuple(value))
     return env, potentials.from_config(cfg.scheme, cfg.env.name), algo
 
 

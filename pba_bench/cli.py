@@ -144,7 +144,7 @@ def one_line_error(exc: BaseException) -> str:
     if text.endswith(":") and len(lines) > 1:  # "... raised while composing config:" then the reason
         text = f"{text} {lines[1].strip()}"
     if text.startswith("In 'setting/") and "ConfigKeyError" in text:
-        text += " (a setting sets the keys of env=puddle_jump algo=ac_tabular; see docs/configuration.md#settings)"
+        text += f" (setting=authors_code is defined for {config.authors_code_pairs()}; see docs/configuration.md#settings)"
     # Hydra's fix for a new key ("To append to your config use +key=value") is worth the line.
     hint = next((f"; {line.strip()}" for line in lines[1:] if line.startswith("To append")), "")
     cause = exc.__cause__

@@ -88,6 +88,28 @@ class AcNNConfig:
     gamma: float = 0.99  # paper
     hidden: list[int] = field(default_factory=lambda: [64, 64])
     dtype: str = "float32"  # float64 for the equivalence tests
+    # Each way the authors' mountain-car notebook differs (docs/configuration.md#ac_nn); the
+    # defaults are this trainer's behaviour from before the keys existed.
+    actor_hidden: list[int] | None = None  # null: hidden
+    critic_hidden: list[int] | None = None  # null: hidden
+    activation: str = "tanh"  # tanh | elu | relu, between the layers of both networks
+    init: str = "torch_default"  # torch_default | glorot_zero_bias
+    input_scaling: str = "env"  # env (the env's fixed map) | standardize (mean and std of uniform draws of the box)
+    truncation: str = "bootstrap"  # bootstrap | terminal: what a time-limit end does to the TD target
+    log_prob: str = "unclipped"  # unclipped | clipped_density: log(density at the clipped action + 1e-5)
+    lookback_addback: bool = False  # scheme=back: actor target delta + phi(s_-1, a_-1) / gamma
+    adam: str = "torch"  # torch | tf: TF1's Adam (epsilon-hat form)
+    critic_loss: str = "half_squared"  # half_squared (d = -delta grad V) | squared (the gradient of delta^2: twice it)
+
+    @property
+    def actor_sizes(self) -> tuple[int, ...]:
+        """The policy's hidden layer sizes."""
+        return tuple(self.hidden if self.actor_hidden is None else self.actor_hidden)
+
+    @property
+    def critic_sizes(self) -> tuple[int, ...]:
+        """The value's hidden layer sizes."""
+        return tuple(self.hidden if self.critic_hidden is None else self.critic_hidden)
 
 
 @dataclass
@@ -107,12 +129,27 @@ class ExternalConfig:
 
 TASKS = ("train", "soft_q_equivalence", "wiewiora_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
+# setting=authors_code: env -> the algo the authors' notebook for it trains (conf/setting/authors_code/<env>.yaml)
+AUTHORS_CODE = {"puddle_jump": "ac_tabular", "mountain_car": "ac_nn"}
+
+
+def authors_code_pairs() -> str:
+    """The env x algo pairs setting=authors_code is defined for, as an error names them."""
+    return " and ".join(f"env={env} algo={algo}" for env, algo in AUTHORS_CODE.items())
 LOGGERS = ("none", "tensorboard")  # logger=: where per-episode scalars go besides the CSVs
 ACTOR_UPDATES = ("softmax", "taken_action")
 ACTS_ON = ("q", "q_plus_phi")  # scheme.acts_on: DPBA uncorrected | corrected
 EXPLORATIONS = ("epsilon_greedy", "boltzmann")  # algo.exploration of q_learning and sarsa
 Q_INITS = ("zero", "potential", "action_potential")  # their algo.q_init
 LOOKBACK_STARTS = ("zero", "start_up")
+# algo=ac_nn's options (the authors' mountain-car notebook: the second of each)
+ACTIVATIONS = ("tanh", "elu", "relu")
+INITS = ("torch_default", "glorot_zero_bias")
+INPUT_SCALINGS = ("env", "standardize")
+TRUNCATIONS = ("bootstrap", "terminal")
+LOG_PROBS = ("unclipped", "clipped_density")
+ADAMS = ("torch", "tf")
+CRITIC_LOSSES = ("half_squared", "squared")
 # One seed range for every trainer: numpy's legacy seeding, which Stable-Baselines3 uses, takes 32
 # bits (default_rng, torch.manual_seed and gymnasium take more, none takes a negative seed).
 SEED_MAX = 2**32 - 1
@@ -212,6 +249,8 @@ def validate(cfg: DictConfig) -> None:
     require(cfg.logger != "tensorboard" or importlib.util.find_spec("tensorboard") is not None, "logger", cfg.logger,
             "it needs TensorBoard: pip install -e \".[inspect]\"")
     require(cfg.setting in SETTINGS, "setting", cfg.setting, f"one of {list(SETTINGS)}")
+    require(cfg.setting != "authors_code" or AUTHORS_CODE.get(cfg.env.name) == cfg.algo.name, "setting", cfg.setting,
+            f"paper_text here: authors_code is defined for {authors_code_pairs()} only")
     require(finite(cfg.scheme.terminal_potential), "scheme.terminal_potential", cfg.scheme.terminal_potential,
              "a finite number")
     require(cfg.scheme.acts_on in ACTS_ON, "scheme.acts_on", cfg.scheme.acts_on, f"one of {list(ACTS_ON)}")

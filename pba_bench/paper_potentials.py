@@ -90,6 +90,14 @@ def mountain_car_pbrs(obs, info):
 
 
 @vectorized
+def mountain_car_authors_pba(obs, action, info):
+    """The authors' notebook's phi(s, a) = 1 if velocity * (a - 1) > 0, else 0: with the clipped
+    a <= 1, 1 iff the car moves left and a < 1 (setting=authors_code env=mountain_car)."""
+    push = (np.asarray(action, np.float64)[..., 0] - 1.0) * np.asarray(obs, np.float64)[..., 1]
+    return np.where(push > 0, 1.0, 0.0)
+
+
+@vectorized
 def mountain_car_pba(obs, action, info):
     """phi_PBA(s, a) = 1 if a * velocity > 0 (push along the velocity: build momentum), else 0."""
     push = np.asarray(action, np.float64)[..., 0] * np.asarray(obs, np.float64)[..., 1]

@@ -34,7 +34,7 @@ def scheme_id(name: str) -> int:
 
 @numba.njit(cache=True)
 def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev_sa, v_s, v_next,
-              phi_terminal=0.0):
+              phi_terminal=0.0, lookback_addback=False):
     """One step of AC-PBA's advice rule: returns (r + F, delta, actor target).
 
     ``phi_s``/``phi_next`` are state potentials phi(s), phi(s'); ``phi_sa``/``phi_next_sa``/
@@ -45,6 +45,10 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
     ``scheme`` is one code; every other argument may be a scalar (the compiled tabular loops), or
     a numpy array or torch tensor over agents (the batched trainer); ``terminated`` is then a
     boolean array, or a 0/1 float tensor for torch (which will not subtract a bool tensor).
+
+    ``lookback_addback`` (``back`` only): the actor target is delta + phi(s_-1,a_-1)/gamma, i.e.
+    delta with look-back's own F replaced by phi(s,a), as the authors' mountain-car code has it
+    (the paper's Algorithm adds nothing back for look-back).
     """
     alive = 1.0 - terminated  # multiply rather than branch, so arrays of agents work too
     phi_next = phi_next * alive
@@ -62,7 +66,12 @@ def shaped_td(scheme, r, gamma, terminated, phi_s, phi_next, phi_sa, phi_next_sa
         f = 0.0
     shaped = r + f
     delta = shaped + gamma * v_next - v_s
-    target = delta + phi_sa if scheme == AHEAD else delta
+    if scheme == AHEAD:
+        target = delta + phi_sa
+    elif lookback_addback and scheme == BACK:
+        target = delta + phi_prev_sa / gamma
+    else:
+        target = delta
     return shaped, delta, target
 
 

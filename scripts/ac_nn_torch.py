@@ -18,9 +18,10 @@ import torch
 from torch import nn
 
 from pba_bench import potentials, shaping
+from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.trainers.ac_nn import (DTYPES, Member, Noise, _env_batch, _evaluate, _layout, _potential_groups,
-                                      check_shared_networks, init_networks, log_prob, sample)
+                                      check_shared_networks, log_prob, networks, sample)
 from pba_bench.trainers.episodes import Lockstep
 from pba_bench.trainers.result import RunResult
 from pba_bench.trainers.spaces import ActionHead
@@ -33,8 +34,9 @@ class StackedParams:
     ``flat``, so autograd writes per-layer gradients while Adam updates ``flat`` in one go.
     """
 
-    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: torch.dtype):
+    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: torch.dtype, activation: str = "tanh"):
         n = len(pairs)
+        self.activation = {"tanh": torch.tanh, "elu": nn.functional.elu, "relu": torch.relu}[activation]
         blocks = []
         for net_index in (0, 1):  # policy, then value
             linears = [[m for m in pair[net_index] if isinstance(m, nn.Linear)] for pair in pairs]
@@ -61,7 +63,7 @@ class StackedParams:
         for li, (w, b) in enumerate(layers):
             x = torch.baddbmm(b, x, w)
             if li < len(layers) - 1:
-                x = torch.tanh(x)
+                x = self.activation(x)
         return x
 
     def flat_grad(self) -> torch.Tensor:
@@ -136,17 +138,21 @@ def train_batch(env, members: list[Member], episodes: int,
                 on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
     """Train every member for ``episodes`` episodes in lockstep; one ``RunResult`` per member.
 
-    Members share ``hidden`` and ``dtype`` (``BatchMismatchError`` naming the key otherwise); each
-    has its own seed, scheme, learning rates and gamma. A member whose TD error, log-prob or
+    Members share the networks' layer sizes, activation and ``dtype`` (``BatchMismatchError`` naming
+    the key otherwise); each has its own seed, scheme, learning rates and gamma. Of ``algo=ac_nn``'s
+    other options it runs none (the defaults): it is a speed baseline at the same architecture. A member whose TD error, log-prob or
     parameters turn non-finite stops with status ``diverged``.
     """
     n = len(members)
     algo0 = members[0].algo
     check_shared_networks([m.algo for m in members])
+    unsupported = [k for k in ("input_scaling", "truncation", "log_prob", "lookback_addback", "adam", "critic_loss")
+                   if any(getattr(m.algo, k) != getattr(AcNNConfig(), k) for m in members)]
+    if unsupported:
+        raise ValueError(f"the torch baseline runs the default algo.{unsupported[0]} only")
     dtype = DTYPES[algo0.dtype]
     encode, obs_width, head = _layout(env)
-    params = StackedParams([init_networks(m.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
-                            for m in members], dtype)
+    params = StackedParams([networks(m.seed, algo0, obs_width, head.width) for m in members], dtype, algo0.activation)
     lr_actor = torch.tensor([m.algo.lr_actor for m in members], dtype=dtype)
     lr_critic = torch.tensor([m.algo.lr_critic for m in members], dtype=dtype)
     lr = torch.where(params.is_policy, lr_actor[params.agent_of], lr_critic[params.agent_of])

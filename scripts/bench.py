@@ -8,9 +8,11 @@ compiled soft-Q, against the same plain loop; neural AC-PBA at N agents (agent-s
 trainer vs the torch batched trainer it replaced (``scripts/ac_nn_torch.py``), vs the plain
 single-agent gymnasium loop and vs Stable-Baselines3's A2C on mountain car (``pip install -e
 ".[bench]"``; the SB3 rows are skipped without it), and fused vs torch on CartPole-v1 (a
-categorical head, one gymnasium env per agent); what the per-update diagnostics cost (each
+categorical head, one gymnasium env per agent); fused vs torch at the authors' mountain-car networks
+(40-40 / 400-400 ELU, N = 1, 10, 20, 40); what the per-update diagnostics cost (each
 compiled loop and the fused trainer with ``diagnostics`` on vs off). Ends with FLOPs and bytes per agent-step and the
-fraction of the core's measured float32 GEMM peak the fused trainer reaches.
+fraction of the core's measured float32 GEMM peak the fused trainer reaches, and for the authors'
+networks the bytes moved per agent-step beside this machine's memory bandwidth.
 """
 
 from __future__ import annotations
@@ -169,6 +171,35 @@ def bench_neural(quick: bool) -> list[tuple[str, float, str, float]]:
     return rows
 
 
+AUTHORS_NETS = AcNNConfig(actor_hidden=(40, 40), critic_hidden=(400, 400), activation="elu", init="glorot_zero_bias")
+
+
+def bench_authors_width(quick: bool) -> list[tuple[str, float, str, float]]:
+    """The fused trainer vs the torch batched trainer at the authors' mountain-car networks (a 40-40
+    ELU actor, a 400-400 ELU critic: 163,843 parameters per agent), same run."""
+    env = MountainCarConfig()
+    for train_batch in (ac_nn.train_batch, ac_nn_torch.train_batch):
+        train_batch(MountainCarConfig(max_episode_steps=20), [ac_nn.Member("back", AUTHORS_NETS, 0)], 1)
+    rows = []
+    for n in (1, 10) if quick else (1, 10, 20, 40):
+        torch_sps = _lockstep(ac_nn_torch.train_batch, env, AUTHORS_NETS, n)
+        fused_sps = _lockstep(ac_nn.train_batch, env, AUTHORS_NETS, n)
+        rows.append((f"mountain car, authors' nets, torch batched N={n}", torch_sps, "-", 1.0))
+        rows.append((f"mountain car, authors' nets, fused N={n}", fused_sps, "torch batched, same N", fused_sps / torch_sps))
+    return rows
+
+
+def memory_bandwidth() -> float:
+    """This machine's memory bandwidth, GB/s: the best of five copies of a 256 MB array (read + write)."""
+    a, b = np.ones(2 ** 25), np.empty(2 ** 25)
+    best = 0.0
+    for _ in range(5):
+        tic = time.perf_counter()
+        np.copyto(b, a)
+        best = max(best, 2 * a.nbytes / (time.perf_counter() - tic) / 1e9)
+    return best
+
+
 def peak_gflops() -> float:
     """One core's float32 GEMM rate (torch, one thread, 1024 x 1024): the practical peak."""
     import torch
@@ -186,15 +217,16 @@ def peak_gflops() -> float:
         torch.set_num_threads(threads)
 
 
-def work_per_agent_step(hidden=(64, 64), obs=2, head=2) -> tuple[float, float]:
+def work_per_agent_step(hidden=(64, 64), obs=2, head=2, critic_hidden=None) -> tuple[float, float]:
     """(FLOPs, bytes) of one fused mountain-car agent-step, counted from the layer sizes: value
-    forward at s and s', policy forward at s (sampling), both backward passes, Adam; tanh ~45 FLOPs
-    (its two polynomials); bytes: parameters read by 3 forwards and 2 backwards, gradient written
-    and read, Adam's m and v read and written, parameters written (float32)."""
-    policy, value = [obs, *hidden, head], [obs, *hidden, 1]
+    forward at s and s', policy forward at s (sampling), both backward passes, Adam; tanh (or ELU)
+    ~45 FLOPs (its two polynomials); bytes: parameters read by 3 forwards and 2 backwards, gradient
+    written and read, Adam's m and v read and written, parameters written (float32)."""
+    critic_hidden = hidden if critic_hidden is None else critic_hidden
+    policy, value = [obs, *hidden, head], [obs, *critic_hidden, 1]
     macs = lambda sizes: sum(a * b for a, b in zip(sizes[:-1], sizes[1:]))  # noqa: E731
     params = sum(a * b + b for sizes in (policy, value) for a, b in zip(sizes[:-1], sizes[1:]))
-    tanh_units = sum(hidden)
+    tanh_units = sum(hidden) + 2 * sum(critic_hidden)
     forward = 2 * (2 * macs(value) + macs(policy)) + 3 * tanh_units * 45
     backward = sum(macs(s) + 2 * (macs(s) - s[0] * s[1]) for s in (policy, value))
     adam = 12 * params
@@ -208,7 +240,8 @@ def main() -> None:
     args = parser.parse_args()
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()} "
           f"numpy {np.__version__}")
-    rows = bench_tabular(args.quick) + bench_neural(args.quick) + bench_diagnostics(args.quick)
+    rows = (bench_tabular(args.quick) + bench_neural(args.quick) + bench_authors_width(args.quick)
+            + bench_diagnostics(args.quick))
     width = max(len(r[0]) for r in rows)
     print(f"{'trainer':<{width}}  {'env steps/s':>12}  ratio vs baseline")
     for name, sps, baseline, ratio in rows:
@@ -223,6 +256,14 @@ def main() -> None:
         rate = fused40 * flops / 1e9
         print(f"at N=40: {rate:.1f} GFLOP/s on 2 cores = {rate / (2 * peak):.1%} of 2 x that peak, "
               f"{fused40 * bytes_ / 1e9:.1f} GB/s through the caches")
+    flops, bytes_ = work_per_agent_step((40, 40), critic_hidden=(400, 400))
+    bandwidth = memory_bandwidth()
+    print(f"authors' nets agent-step: ~{flops / 1e6:.2f} MFLOP, ~{bytes_ / 1e6:.1f} MB touched; this machine's "
+          f"memory bandwidth (a 256 MB copy): {bandwidth:.1f} GB/s, so at most ~{bandwidth * 1e9 / bytes_:,.0f} "
+          "agent-steps/s once a batch's weights and Adam state (N x 1.97 MB) no longer fit in cache")
+    for name, sps, base, _ in rows:
+        if name.startswith("mountain car, authors' nets, fused"):
+            print(f"  {name}: {sps * bytes_ / 1e9:.1f} GB/s moved")
 
 
 if __name__ == "__main__":

@@ -30,6 +30,13 @@ PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf
             "pandas", "matplotlib", "stable-baselines3")
 
 
+def own(out: Path, pattern: str) -> list[Path]:
+    """``out.rglob(pattern)`` without what lies in a nested study (a subfolder with a MANIFEST of its
+    own, e.g. outputs/authors_code/mountain_car inside outputs/authors_code): each study lists its own."""
+    nested = [m.parent for m in out.rglob("MANIFEST") if m.parent != out]
+    return sorted(p for p in out.rglob(pattern) if not any(p.is_relative_to(n) for n in nested))
+
+
 def main() -> None:
     parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     parser.add_argument("out", type=Path)
@@ -43,7 +50,7 @@ def main() -> None:
                         help="sweep folders (relative to OUT) stored as one archive of their runs (runs.zip)")
     args = parser.parse_args()
     out = args.out
-    for archive in sorted(out.rglob(packed.ARCHIVE)):  # every run on disk as a folder, to list and prune
+    for archive in own(out, packed.ARCHIVE):  # every run on disk as a folder, to list and prune
         packed.unpack(archive.parent)
     commit = subprocess.run(["git", "rev-parse", "HEAD"], capture_output=True, text=True).stdout.strip()
     # Changes to the code, not to the results folder this script is writing (its reports are new).
@@ -57,12 +64,12 @@ def main() -> None:
             versions.append(f"  {name}: not installed")
     curves = []
     # Curves kept by an earlier run of this script (a resumed reproduction) are listed again.
-    gzipped = {gz.with_name("curve.csv"): gz for gz in out.rglob("curve.csv.gz")}
+    gzipped = {gz.with_name("curve.csv"): gz for gz in own(out, "curve.csv.gz")}
     for curve, gz in sorted(gzipped.items()):
         if not curve.exists():
             digest = hashlib.sha256(gzip.decompress(gz.read_bytes())).hexdigest()
             curves.append((curve.relative_to(out), f"  {curve.relative_to(out)}: {digest}"))
-    for curve in sorted(out.rglob("curve.csv")):
+    for curve in own(out, "curve.csv"):
         rel = curve.relative_to(out)
         keep = args.keep_curves is None or any(rel.as_posix().startswith(k.rstrip("/") + "/") for k in args.keep_curves)
         if keep:
@@ -73,10 +80,10 @@ def main() -> None:
         else:  # so that a resumed sweep and the report know the curve is gone on purpose
             curve.with_name(files.PRUNED).write_text(files.PRUNED_TEXT)
         curve.unlink()
-    for spec in out.rglob(".batches/*.yaml"):
+    for spec in own(out, ".batches/*.yaml"):
         spec.unlink()
     if not args.keep_policies:  # a committed study keeps its records, not its agents (docs/inspecting.md)
-        for config in out.rglob(files.CONFIG):
+        for config in own(out, files.CONFIG):
             saved.remove(config.parent)
             tensorboard_log.remove(config.parent)
     lines = [

@@ -1,5 +1,6 @@
 """Batched neural AC-PBA: equals the plain gymnasium loop, is batch-independent, Adam is Adam."""
 
+import dataclasses
 import sys
 from pathlib import Path
 
@@ -10,6 +11,7 @@ import torch
 from pba_bench import files, metrics
 from pba_bench.config import AcNNConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
+from pba_bench.errors import BatchMismatchError
 from pba_bench.trainers import ac_nn
 
 sys.path.insert(0, str(Path(__file__).resolve().parents[1] / "scripts"))
@@ -40,6 +42,55 @@ def test_batched_trainer_equals_plain_gymnasium_loop(env, scheme, seed, episodes
         assert batched.curve["reached_goal"].any() and 999 in batched.curve["length"]
 
 
+AUTHORS = AcNNConfig(dtype="float64", actor_hidden=(40, 40), critic_hidden=(400, 400), activation="elu",
+                     init="glorot_zero_bias", input_scaling="standardize", truncation="terminal",
+                     log_prob="clipped_density", lookback_addback=True, adam="tf", critic_loss="squared")
+
+
+@pytest.mark.parametrize("scheme", ["back", "ahead"])
+def test_batched_trainer_equals_plain_loop_with_every_option_of_the_authors_code(scheme):
+    """All of algo=ac_nn's options switched to the notebook's values at once: the fused trajectories
+    still equal the plain torch loop (150-step episodes, so truncation=terminal ends every one)."""
+    batched = ac_nn.train(SHORT, scheme, AUTHORS, 4, 3)
+    plain = ac_nn.train_reference(SHORT, scheme, AUTHORS, 4, 3)
+    assert np.array_equal(batched.curve["length"], plain.curve["length"])
+    for key in ("env_return", "shaped_return", "max_position", "mean_abs_action"):
+        assert np.allclose(batched.curve[key], plain.curve[key], rtol=0, atol=1e-12), key
+    default = ac_nn.train(SHORT, scheme, F64, 4, 3)
+    assert not np.allclose(batched.curve["env_return"], default.curve["env_return"])  # the options act
+
+
+def test_each_option_changes_the_run_and_the_defaults_change_nothing():
+    """Each option alone, from the defaults, moves a float32 run; spelling out every default does not."""
+    algo = AcNNConfig()
+    base = files.curve_csv_text(ac_nn.train(SHORT, "back", algo, 2, 2).curve)
+    spelled = AcNNConfig(actor_hidden=(64, 64), critic_hidden=(64, 64), activation="tanh", init="torch_default",
+                         input_scaling="env", truncation="bootstrap", log_prob="unclipped", lookback_addback=False,
+                         adam="torch", critic_loss="half_squared")
+    assert files.curve_csv_text(ac_nn.train(SHORT, "back", spelled, 2, 2).curve) == base
+    for change in (dict(actor_hidden=(40, 40)), dict(critic_hidden=(32,)), dict(activation="elu"),
+                   dict(activation="relu"), dict(init="glorot_zero_bias"), dict(input_scaling="standardize"),
+                   dict(log_prob="clipped_density"), dict(lookback_addback=True), dict(adam="tf"),
+                   dict(critic_loss="squared")):
+        other = ac_nn.train(SHORT, "back", dataclasses.replace(algo, **change), 2, 2)
+        assert files.curve_csv_text(other.curve) != base, change
+    # truncation=terminal changes only the TD target at the time limit: every 150-step episode ends there
+    cut = ac_nn.train(SHORT, "back", dataclasses.replace(algo, truncation="terminal"), 2, 2)
+    assert not cut.curve["reached_goal"].any() and files.curve_csv_text(cut.curve) != base
+
+
+def test_standardize_fits_the_notebooks_scaler_from_the_runs_seed():
+    """input_scaling=standardize: mean and population std of 10,000 uniform draws of the box, per seed;
+    for mountain car's box about (-0.3, 0) and (0.520, 0.0404), as the issue computed from the notebook."""
+    import gymnasium
+    space = gymnasium.spaces.Box(np.array([-1.2, -0.07]), np.array([0.6, 0.07]), dtype=np.float64)
+    mean, std = ac_nn.standardizer(space, 0)
+    draws = np.random.default_rng([0, 2]).uniform(space.low, space.high, (10_000, 2))
+    assert np.array_equal(mean, draws.mean(0)) and np.array_equal(std, draws.std(0))
+    assert np.allclose(mean, [-0.3, 0.0], atol=[0.02, 0.002]) and np.allclose(std, [0.520, 0.0404], rtol=0.02)
+    assert not np.array_equal(ac_nn.standardizer(space, 1)[0], mean)
+
+
 @pytest.mark.parametrize("env, copies", [pytest.param(ENV, 10, marks=pytest.mark.slow), (SHORT, 2)],
                          ids=["40_agents_999steps", "8_agents_150steps"])
 def test_a_run_does_not_depend_on_its_batch(env, copies):
@@ -51,6 +102,30 @@ def test_a_run_does_not_depend_on_its_batch(env, copies):
     batch = ac_nn.train_batch(env, others, 2)
     assert len(batch) == 4 * copies
     assert files.curve_csv_text(alone.curve) == files.curve_csv_text(batch[5].curve)
+
+
+def test_a_run_with_options_does_not_depend_on_its_batch():
+    """Members that differ in every per-run option train in one batch, each as it would alone."""
+    opts = [dict(), dict(adam="tf", critic_loss="squared"), dict(lookback_addback=True, log_prob="clipped_density"),
+            dict(input_scaling="standardize", truncation="terminal", init="glorot_zero_bias")]
+    members = [ac_nn.Member("back", AcNNConfig(**o), i) for i, o in enumerate(opts)]
+    batch = ac_nn.train_batch(SHORT, members, 2)
+    for member, together in zip(members, batch):
+        alone = ac_nn.train_batch(SHORT, [member], 2)[0]
+        assert files.curve_csv_text(alone.curve) == files.curve_csv_text(together.curve), member.algo
+        assert np.array_equal(alone.params["critic"], together.params["critic"])
+
+
+def test_members_of_one_batch_share_the_networks_shape():
+    with pytest.raises(BatchMismatchError, match="algo.critic_hidden"):
+        ac_nn.train_batch(SHORT, [ac_nn.Member("back", AcNNConfig(), 0),
+                                  ac_nn.Member("back", AcNNConfig(critic_hidden=(400, 400)), 1)], 1)
+    with pytest.raises(BatchMismatchError, match="algo.activation"):
+        ac_nn.train_batch(SHORT, [ac_nn.Member("back", AcNNConfig(), 0),
+                                  ac_nn.Member("back", AcNNConfig(activation="elu"), 1)], 1)
+    same = [ac_nn.Member("back", AcNNConfig(hidden=(64, 64)), 0),
+            ac_nn.Member("back", AcNNConfig(hidden=(8,), actor_hidden=(64, 64), critic_hidden=(64, 64)), 1)]
+    assert len(ac_nn.train_batch(SHORT, same, 1)) == 2  # the same layer sizes, spelled two ways
 
 
 def test_torch_baselines_masked_adam_matches_torch_adam_and_freezes_inactive_agents():

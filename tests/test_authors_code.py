@@ -2,6 +2,8 @@
 plain for every option. Facts from AC_Puddle_Jump.ipynb (baicenxiao/Shaping-Advice), in this
 repo's coordinates: docs/configuration.md#settings."""
 
+from pathlib import Path
+
 import numpy as np
 import pytest
 
@@ -228,6 +230,48 @@ def test_setting_authors_code_sets_every_key_and_a_user_override_still_wins(sche
     build.check(cfg)
     mine = compose(["setting=authors_code", f"scheme={scheme}", "algo.lr_actor=0.5", "env.alias=false"])
     assert mine.algo.lr_actor == 0.5 and mine.env.alias is False and mine.env.puddle == "restart"
+
+
+MOUNTAIN_CAR_KEYS = {
+    "algo.actor_hidden": [40, 40], "algo.critic_hidden": [400, 400], "algo.activation": "elu",
+    "algo.init": "glorot_zero_bias", "algo.input_scaling": "standardize", "algo.truncation": "terminal",
+    "algo.log_prob": "clipped_density", "algo.lookback_addback": True, "algo.adam": "tf", "algo.critic_loss": "squared",
+    "scheme.action_potential": "pba_bench.paper_potentials:mountain_car_authors_pba",
+    "scheme.state_potential": "pba_bench.paper_potentials:mountain_car_pbrs",  # the paper's: the notebook has no PBRS
+    "algo.lr_actor": 1e-5, "algo.lr_critic": 5.6e-4, "algo.gamma": 0.99, "env.action_cost": 0.1,
+    "env.max_episode_steps": 999, "episodes": 250, "setting": "authors_code",
+}
+
+
+@pytest.mark.parametrize("scheme", ["none", "pbrs", "ahead", "back"])
+def test_setting_authors_code_on_mountain_car_is_the_notebook_and_touches_no_gridworld_key(scheme):
+    from omegaconf import OmegaConf
+
+    cfg = compose(["setting=authors_code", "env=mountain_car", f"scheme={scheme}"])
+    for key, value in MOUNTAIN_CAR_KEYS.items():
+        assert OmegaConf.select(cfg, key) == value, key
+    build.check(cfg)
+    paper = compose(["env=mountain_car", f"scheme={scheme}"])
+    changed = {k for k in MOUNTAIN_CAR_KEYS if OmegaConf.select(cfg, k) != OmegaConf.select(paper, k)}
+    assert changed == {k for k in MOUNTAIN_CAR_KEYS if k.startswith("algo.") and "lr" not in k and "gamma" not in k} | {
+        "scheme.action_potential", "setting"}
+    mine = compose(["setting=authors_code", "env=mountain_car", "algo.activation=tanh"])
+    assert mine.algo.activation == "tanh" and mine.algo.adam == "tf"
+
+
+def test_each_settings_file_is_an_env_of_config_authors_code():
+    from pba_bench import config
+
+    files = {p.stem for p in (Path(__file__).resolve().parents[1] / "conf/setting/authors_code").glob("*.yaml")}
+    assert files == set(config.AUTHORS_CODE)
+
+
+def test_the_notebooks_mountain_car_potential_by_hand():
+    # 1 iff v (a - 1) > 0: moving left (v < 0) with a < 1; never at a = 1 or v >= 0
+    for v, a, want in [(-0.01, 0.5, 1.0), (-0.01, -1.0, 1.0), (-0.01, 1.0, 0.0), (0.02, -1.0, 0.0),
+                       (0.02, 0.5, 0.0), (0.0, -1.0, 0.0)]:
+        assert pp.mountain_car_authors_pba(np.array([-0.5, v]), np.array([a]), {}) == want, (v, a)
+    assert pp.mountain_car_pba(np.array([-0.5, 0.02]), np.array([0.5]), {}) == 1.0  # the paper's: a v > 0
 
 
 def test_setting_paper_text_is_the_default():

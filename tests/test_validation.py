@@ -121,7 +121,17 @@ def test_the_defaults_of_every_env_and_algo_pass():
     (["batch_spec=/no/such/spec.yaml"], "batch_spec=/no/such/spec.yaml is not allowed: it is set by the sweeper"),
     (["setting=authors"], "setting=authors is not a known choice; allowed: authors_code, paper_text"),
     (["-m", "setting=authors_code", "algo=soft_q", "scheme=pbrs"],
-     "Key 'lr_actor' not in 'SoftQConfig' (a setting sets the keys of env=puddle_jump algo=ac_tabular"),
+     "Key 'lr_actor' not in 'SoftQConfig' (setting=authors_code is defined for env=puddle_jump algo=ac_tabular and "
+     "env=mountain_car algo=ac_nn"),
+    (["setting=authors_code", "env=cartpole"], "setting=authors_code is not allowed: paper_text here: authors_code is "
+     "defined for env=puddle_jump algo=ac_tabular and env=mountain_car algo=ac_nn only"),
+    (["env=mountain_car", "algo.activation=sigmoid"],
+     "algo.activation=sigmoid is not allowed: one of ['tanh', 'elu', 'relu']"),
+    (["env=cartpole", "algo=ac_nn", "algo.input_scaling=standardize"], "algo.input_scaling=standardize is not allowed: "
+     "env here: standardize draws uniformly from a Box with finite bounds, and env=gym env.id=CartPole-v1 observes"),
+    (["env=cartpole", "algo=ac_nn", "algo.log_prob=clipped_density"], "algo.log_prob=clipped_density is not allowed: "
+     "unclipped here: env=gym env.id=CartPole-v1 has Discrete(2) actions, no density to clip"),
+    (["env=mountain_car", "algo.critic_hidden=[]"], "algo.critic_hidden=[] is not allowed: a list of layer sizes"),
 ])
 def test_through_the_cli_bad_values_are_one_line_and_nothing_trains(tmp_path, args, message):
     proc = subprocess.run([sys.executable, "-m", "pba_bench.cli", *args, "episodes=3"], cwd=tmp_path,

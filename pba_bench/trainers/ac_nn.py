@@ -11,6 +11,12 @@ ascends delta * grad V (the paper's minus sign is a typo). A Gaussian sample is 
 bounds for the env; the log-prob uses the unclipped sample, potentials the clipped action (what
 the env runs, and what a shaping wrapper sees).
 
+Each way the authors' mountain-car notebook differs is an option (``AcNNConfig``; the defaults are
+the behaviour above): the actor's and the critic's own layer sizes, ELU or ReLU, Glorot-uniform
+init with zero biases, inputs standardised by uniform draws of the observation box, a time limit
+that ends the TD target, the log of the clipped action's density + 1e-5, look-back's add-back, TF1's
+Adam and the squared-error critic loss. All of them run in the fused kernel and the plain loop.
+
 Batching: every agent's parameters (policy, then value) are one row of a (N, P) array, and per
 lockstep two compiled calls do the learning for all active agents (``fused``): the forward passes,
 AC-PBA's gradients and Adam with per-agent learning rates and step counts, and the policy's
@@ -36,12 +42,14 @@ from dataclasses import dataclass
 
 import numpy as np
 import torch
+from gymnasium import spaces as gym_spaces
 from torch import nn
 
 from pba_bench import potentials, shaping
 from pba_bench.config import AcNNConfig
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
+from pba_bench.config import require
 from pba_bench.errors import BatchMismatchError
 from pba_bench.trainers import diagnostics as diagnostics_, episodes as episodes_, evaluation as evaluation_, fused
 from pba_bench.trainers import run as run_
@@ -50,8 +58,14 @@ from pba_bench.trainers.spaces import ActionHead, action_head, observation_encod
 
 NOISE_BLOCK = 1024
 SIGMA_FLOOR = 1e-5
+DENSITY_FLOOR = fused.DENSITY_FLOOR
 DTYPES = {"float32": torch.float32, "float64": torch.float64}
-SHARED_ALGO_KEYS = ("hidden", "dtype")  # one stacked network layout and precision per batch
+# One stacked network layout and precision per batch: (the key a mismatch names, what it reads)
+SHARED_NETWORKS = (("actor_hidden", lambda a: a.actor_sizes), ("critic_hidden", lambda a: a.critic_sizes),
+                   ("activation", lambda a: a.activation), ("dtype", lambda a: a.dtype))
+ACTIVATIONS = {"tanh": (nn.Tanh, np.tanh, fused.TANH), "relu": (nn.ReLU, lambda h: np.maximum(h, 0), fused.RELU),
+               "elu": (nn.ELU, lambda h: np.where(h > 0, h, np.expm1(np.minimum(h, 0))), fused.ELU)}
+STANDARDIZE_DRAWS = 10_000  # input_scaling=standardize: uniform draws of the observation box (the notebook's)
 
 
 @dataclass(frozen=True)
@@ -92,24 +106,60 @@ def _evaluate(groups, where: np.ndarray, obs: np.ndarray, actions: np.ndarray | 
     return out
 
 
-def _mlp(sizes: list[int]) -> nn.Sequential:
+def _mlp(sizes: list[int], activation: str, init: str) -> nn.Sequential:
     layers: list[nn.Module] = []
     for i, (a, b) in enumerate(zip(sizes[:-1], sizes[1:])):
-        layers.append(nn.Linear(a, b))
+        linear = nn.Linear(a, b)
+        if init == "glorot_zero_bias":  # TF1's dense-layer default: Glorot-uniform weights, zero biases
+            nn.init.xavier_uniform_(linear.weight)
+            nn.init.zeros_(linear.bias)
+        layers.append(linear)
         if i < len(sizes) - 2:
-            layers.append(nn.Tanh())
+            layers.append(ACTIVATIONS[activation][0]())
     return nn.Sequential(*layers)
 
 
-def init_networks(seed: int, hidden: list[int], dtype: str, obs_width: int = 2,
-                  head_width: int = 2) -> tuple[nn.Sequential, nn.Sequential]:
-    """(policy, value) MLPs with PyTorch's default init under ``torch.manual_seed(seed)``: the policy
-    maps ``obs_width`` inputs to ``head_width`` outputs, the value to one (defaults: mountain car)."""
+def init_networks(seed: int, hidden: list[int], dtype: str, obs_width: int = 2, head_width: int = 2, *,
+                  critic_hidden: list[int] | None = None, activation: str = "tanh",
+                  init: str = "torch_default") -> tuple[nn.Sequential, nn.Sequential]:
+    """(policy, value) MLPs under ``torch.manual_seed(seed)``, the policy's layers drawn first: the
+    policy maps ``obs_width`` inputs through ``hidden`` to ``head_width`` outputs, the value through
+    ``critic_hidden`` (None: ``hidden``) to one (defaults: mountain car); ``activation`` between
+    layers; ``init`` PyTorch's default or Glorot-uniform weights with zero biases."""
     with torch.random.fork_rng():
         torch.manual_seed(seed)
-        policy = _mlp([obs_width, *hidden, head_width])
-        value = _mlp([obs_width, *hidden, 1])
+        policy = _mlp([obs_width, *hidden, head_width], activation, init)
+        value = _mlp([obs_width, *(hidden if critic_hidden is None else critic_hidden), 1], activation, init)
     return policy.to(DTYPES[dtype]), value.to(DTYPES[dtype])
+
+
+def networks(seed: int, algo: AcNNConfig, obs_width: int, head_width: int) -> tuple[nn.Sequential, nn.Sequential]:
+    """``init_networks`` with an algo config's sizes, activation, init and dtype."""
+    return init_networks(seed, list(algo.actor_sizes), algo.dtype, obs_width, head_width,
+                         critic_hidden=list(algo.critic_sizes), activation=algo.activation, init=algo.init)
+
+
+def standardizer(obs_space, seed: int) -> tuple[np.ndarray, np.ndarray]:
+    """(mean, std) of ``STANDARDIZE_DRAWS`` uniform draws of a bounded Box (flattened), from
+    ``default_rng([seed, 2])``: what the authors' ``StandardScaler`` fits on
+    ``observation_space.sample()`` draws (population std; a zero std counts as 1, as sklearn's)."""
+    low, high = (np.asarray(b, np.float64).reshape(-1) for b in (obs_space.low, obs_space.high))
+    draws = np.random.default_rng([int(seed), 2]).uniform(low, high, (STANDARDIZE_DRAWS, low.size))
+    std = draws.std(axis=0)
+    return draws.mean(axis=0), np.where(std > 0, std, 1.0)
+
+
+def check_spaces_for_options(cfg) -> None:
+    """``ConfigError`` in one line if ``algo.input_scaling=standardize`` meets an observation space that
+    is not a Box with finite bounds, or ``algo.log_prob=clipped_density`` Discrete actions; part of validation."""
+    env = registry.spec(cfg.env.name).schema(**cfg.env)
+    obs_space, act_space = registry.spaces(env)
+    require(cfg.algo.input_scaling != "standardize" or (
+        isinstance(obs_space, gym_spaces.Box) and np.isfinite(obs_space.low).all() and np.isfinite(obs_space.high).all()),
+        "algo.input_scaling", cfg.algo.input_scaling,
+        f"env here: standardize draws uniformly from a Box with finite bounds, and {registry.describe(env)} observes {obs_space}")
+    require(cfg.algo.log_prob != "clipped_density" or isinstance(act_space, gym_spaces.Box), "algo.log_prob",
+            cfg.algo.log_prob, f"unclipped here: {registry.describe(env)} has {act_space} actions, no density to clip")
 
 
 def _noise_block(rng: np.random.Generator, head: ActionHead) -> np.ndarray:
@@ -193,11 +243,36 @@ def _layout(env, env_spec=None):
     return encode, width, action_head(act_space)
 
 
+def run_encoder(base: Callable, env, algo: AcNNConfig, seed: int) -> Callable:
+    """What one run's networks see of a batch of raw observations: ``base`` (the env's map,
+    ``input_scaling=env``) or (obs - mean) / std of its ``standardizer``. Only the networks' inputs:
+    potentials, curves and evaluation keep the raw observations."""
+    if algo.input_scaling == "env":
+        return base
+    mean, std = standardizer(registry.spaces(env)[0], seed)
+    return lambda obs: (np.asarray(obs, np.float64).reshape(len(obs), mean.size) - mean) / std
+
+
+def batch_encoder(base: Callable, runs: list) -> Callable:
+    """``run_encoder`` of every run at once: row i of a batch of observations is run i's."""
+    standardized = np.array([r.algo.input_scaling == "standardize" for r in runs])
+    if not standardized.any():
+        return base
+    fits = [standardizer(registry.spaces(r.env)[0], r.seed) for r in runs]
+    mean, std = np.stack([f[0] for f in fits]), np.stack([f[1] for f in fits])
+
+    def encode(obs: np.ndarray) -> np.ndarray:
+        raw = np.asarray(obs, np.float64).reshape(len(obs), mean.shape[1])
+        return np.where(standardized[:, None], (raw - mean) / std, base(obs))
+    return encode
+
+
 class FusedNets:
     """Every agent's (policy, value) parameters as row i of one (N, P) array, in ``fused``'s layout:
     the policy's layers, then the value's, each a weight (in, out) row-major then a bias."""
 
-    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: str):
+    def __init__(self, pairs: list[tuple[nn.Sequential, nn.Sequential]], dtype: str, activation: str = "tanh"):
+        self.activation = activation
         rows = []
         for policy, value in pairs:
             parts = []
@@ -213,13 +288,17 @@ class FusedNets:
         self.v_w, self.v_b, end = self._offsets(self.value_sizes, self.n_policy)
         assert end == self.p.shape[1]
         self.width = int(max(self.policy_sizes.max(), self.value_sizes.max()))
-        self.layers = len(self.policy_sizes)
+        self.layers = max(len(self.policy_sizes), len(self.value_sizes))
 
     def layout(self, head: ActionHead) -> fused.Layout:
-        """The kernels' view of these networks and of the action head."""
+        """The kernels' view of these networks and of the action head (its bounds: float64, empty
+        for a categorical)."""
         kind = fused.GAUSSIAN if head.kind == "gaussian" else fused.CATEGORICAL
-        return fused.Layout(self.n_policy, self.pi_w, self.pi_b, self.policy_sizes, self.v_w, self.v_b,
-                            self.value_sizes, kind, head.n)
+        code = ACTIVATIONS[self.activation][2]
+        low, high = ((np.asarray(head.low, np.float64), np.asarray(head.high, np.float64)) if head.kind == "gaussian"
+                     else (np.zeros(0), np.zeros(0)))
+        return fused.Layout(self.n_policy, self.pi_w, self.pi_b, self.policy_sizes, code, self.v_w, self.v_b,
+                            self.value_sizes, code, kind, head.n, low, high)
 
     @staticmethod
     def _sizes(net: nn.Sequential) -> np.ndarray:
@@ -253,8 +332,8 @@ class FusedNets:
         for layer, (fin, fout) in enumerate(zip(self.policy_sizes[:-1], self.policy_sizes[1:])):
             w = row[self.pi_w[layer]:self.pi_w[layer] + fin * fout].reshape(fin, fout)
             h = h @ w + row[self.pi_b[layer]:self.pi_b[layer] + fout]
-            if layer < last:  # tanh between layers, none after the output layer
-                h = np.tanh(h)
+            if layer < last:  # the activation between layers, none after the output layer
+                h = ACTIVATIONS[self.activation][1](h)
         return h
 
 
@@ -268,11 +347,13 @@ def deterministic_policy(nets: FusedNets, i: int, encode: Callable, head: Action
 
 
 def check_shared_networks(algos: list[AcNNConfig]) -> None:
-    """``BatchMismatchError`` naming the key unless every member has the same ``hidden`` and ``dtype``
-    (one stacked network layout and precision per batch)."""
-    for key in SHARED_ALGO_KEYS:
-        values = [getattr(a, key) for a in algos]
-        values = [tuple(v) if isinstance(v, list) else v for v in values]  # hidden: list or tuple
+    """``BatchMismatchError`` naming the key unless every member has the same layer sizes (``hidden``,
+    or ``actor_hidden`` / ``critic_hidden``), ``activation`` and ``dtype`` (one stacked network layout
+    and precision per batch)."""
+    for key, read in SHARED_NETWORKS:
+        values = [read(a) for a in algos]
+        if key.endswith("_hidden") and all(getattr(a, key) is None for a in algos):
+            key = "hidden"  # the sizes came from algo.hidden alone
         if any(v != values[0] for v in values):
             raise BatchMismatchError(f"algo.{key}: members of one batch share the networks' shape and dtype, "
                                      f"but they have {sorted(set(map(str, values)))}")
@@ -299,9 +380,9 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     env, env_spec, episodes = runs[0].env, runs[0].env_spec, runs[0].episodes
     algo0 = runs[0].algo
     check_shared_networks([r.algo for r in runs])
-    encode, obs_width, head = _layout(env, env_spec)
-    nets = FusedNets([init_networks(r.seed, list(algo0.hidden), algo0.dtype, obs_width, head.width)
-                      for r in runs], algo0.dtype)
+    base_encode, obs_width, head = _layout(env, env_spec)
+    encode = batch_encoder(base_encode, runs)
+    nets = FusedNets([networks(r.seed, r.algo, obs_width, head.width) for r in runs], algo0.dtype, algo0.activation)
     p = nets.p
     params = fused.Params(p, np.zeros_like(p), np.zeros_like(p))
     layout = nets.layout(head)
@@ -316,7 +397,14 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
                               [evaluation_.Recorder(r) for r in runs], diagnostics_.NEURAL if recording else ())
     agents = fused.Agents(codes, np.array([r.algo.gamma for r in runs], dtype=np.float64),
                           np.array([r.algo.lr_actor for r in runs], dtype=p.dtype),
-                          np.array([r.algo.lr_critic for r in runs], dtype=p.dtype), book.active)
+                          np.array([r.algo.lr_critic for r in runs], dtype=p.dtype), book.active,
+                          np.array([r.algo.lookback_addback for r in runs], dtype=np.bool_),
+                          np.array([r.algo.log_prob == "clipped_density" for r in runs], dtype=np.bool_),
+                          np.array([r.algo.adam == "tf" for r in runs], dtype=np.bool_),
+                          np.array([2.0 if r.algo.critic_loss == "squared" else 1.0 for r in runs]))
+    # truncation=terminal: a time-limit end is terminal for the TD target (and for phi(s'), a')
+    truncation_ends = np.array([r.algo.truncation == "terminal" for r in runs])
+    encoders = [run_encoder(base_encode, env, r.algo, r.seed) for r in runs]
     noise = Noise([r.seed for r in runs], head)
     cols = head.n if head.kind == "gaussian" else 1
     acts, acts2 = np.zeros((n, nets.layers, nets.width), p.dtype), np.zeros((n, nets.layers, nets.width), p.dtype)
@@ -337,7 +425,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         return head.env_actions(sampled if head.kind == "gaussian" else sampled[:, 0])
 
     def evaluate(i: int) -> tuple:  # agent i's evaluation policy, with the parameters after this step's update
-        return deterministic_policy(nets, i, encode, head), head.for_env, lambda: nets.actor_critic(i)
+        return deterministic_policy(nets, i, encoders[i], head), head.for_env, lambda: nets.actor_critic(i)
 
     active = book.active
     envs.reset(everyone)
@@ -355,10 +443,11 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         obs2, reward, term, trunc = envs.step(env_action, active)
         infos2 = None if envs.infos is None else list(envs.infos)
         x2 = encode(obs2)
-        # Look-ahead: draw a' ~ pi(.|s') before the update; never at termination.
-        next_action = draw(x2, np.flatnonzero(active & ahead & ~term), acts)
+        ends = term | (trunc & truncation_ends)  # where the TD target stops
+        # Look-ahead: draw a' ~ pi(.|s') before the update; never where the target stops.
+        next_action = draw(x2, np.flatnonzero(active & ahead & ~ends), acts)
 
-        alive = active & ~term
+        alive = active & ~ends
         seen_action = head.for_potentials(env_action)
         seen_next = head.for_potentials(env_actions(next_action))
         phi_s = _evaluate(state_groups, active, obs, None, infos)
@@ -368,7 +457,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         steps += 1  # Adam's step count: every active agent has taken the same number
         diverged[:] = False
         fused.update(params, layout,
-                     fused.Transition(x, x2, action, reward, term, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev),
+                     fused.Transition(x, x2, action, reward, ends, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev),
                      agents, fused.AdamStep(dt(1 - b1), dt(b2), dt(1 - b2), dt(eps_adam), dt(1 / (1 - b1 ** steps)),
                                             dt(math.sqrt(1 - b2 ** steps))),
                      fused.Scratch(acts, acts2, policy_acts, cached, g, spare, grad), shaped, diverged, diag)
@@ -418,11 +507,10 @@ def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
 def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, ActionHead]:
     """(networks of one agent holding ``result.params``' actor and critic, the observation encoder,
     the action head) of a finished run."""
-    encode, obs_width, head = _layout(run.env, run.env_spec)
-    nets = FusedNets([init_networks(run.seed, list(run.algo.hidden), run.algo.dtype, obs_width, head.width)],
-                     run.algo.dtype)
+    base_encode, obs_width, head = _layout(run.env, run.env_spec)
+    nets = FusedNets([networks(run.seed, run.algo, obs_width, head.width)], run.algo.dtype, run.algo.activation)
     nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
-    return nets, encode, head
+    return nets, run_encoder(base_encode, run.env, run.algo, run.seed), head
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
@@ -440,6 +528,31 @@ def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable,
     return act, head.for_env
 
 
+class TfAdam(torch.optim.Optimizer):
+    """TF1's ``AdamOptimizer`` (its ApplyAdam kernel), for the plain loop's ``algo.adam=tf``:
+    alpha_t = lr sqrt(1 - b2**t) / (1 - b1**t); m += (g - m)(1 - b1); v += (g**2 - v)(1 - b2);
+    w -= m alpha_t / (sqrt(v) + eps), i.e. eps added to the uncorrected sqrt(v) (TF's epsilon-hat)."""
+
+    def __init__(self, params, lr: float, betas: tuple[float, float] = (0.9, 0.999), eps: float = 1e-8):
+        super().__init__(params, dict(lr=lr, betas=betas, eps=eps))
+
+    @torch.no_grad()
+    def step(self, closure=None):
+        for group in self.param_groups:
+            b1, b2 = group["betas"]
+            for w in group["params"]:
+                state = self.state[w]
+                if not state:
+                    state.update(t=0, m=torch.zeros_like(w), v=torch.zeros_like(w))
+                state["t"] += 1
+                t = state["t"]
+                alpha = group["lr"] * (math.sqrt(1 - b2 ** t) * (1 / (1 - b1 ** t)))
+                m, v, g = state["m"], state["v"], w.grad
+                m += (g - m) * (1 - b1)
+                v += (g * g - v) * (1 - b2)
+                w -= m * alpha / (v.sqrt() + group["eps"])
+
+
 def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int,
                     episodes: int, on_step: Callable[[dict], None] | None = None) -> RunResult:
     """The plain single-agent loop: the env's ``gymnasium.make``, ``nn.Module``s, ``torch.optim.Adam``. The oracle.
@@ -451,10 +564,13 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
     scheme = potentials.as_scheme(scheme, env)
     pot = scheme.potential
     dtype = DTYPES[algo.dtype]
-    encode, obs_width, head = _layout(env)
-    policy, value = init_networks(seed, list(algo.hidden), algo.dtype, obs_width, head.width)
-    opt_pi = torch.optim.Adam(policy.parameters(), lr=algo.lr_actor)
-    opt_v = torch.optim.Adam(value.parameters(), lr=algo.lr_critic)
+    base_encode, obs_width, head = _layout(env)
+    encode = run_encoder(base_encode, env, algo, seed)
+    policy, value = networks(seed, algo, obs_width, head.width)
+    optimizer = TfAdam if algo.adam == "tf" else torch.optim.Adam
+    opt_pi = optimizer(policy.parameters(), lr=algo.lr_actor)
+    opt_v = optimizer(value.parameters(), lr=algo.lr_critic)
+    critic_scale = 2.0 if algo.critic_loss == "squared" else 1.0
     gym_env = registry.spec(env.name).make(env)
     stats = registry.spec(env.name).episode_stats(1)
     noise = np.random.default_rng([seed, 1])
@@ -487,20 +603,25 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
             ran = head.env_actions(a.numpy()[None])[0]
             obs2, r, term, trunc, info2 = gym_env.step(head.for_env(ran))
             t += 1
-            a2 = draw(obs2) if code == shaping.AHEAD and not term else torch.zeros_like(a)
+            end = term or (trunc and algo.truncation == "terminal")  # where the TD target stops
+            a2 = draw(obs2) if code == shaping.AHEAD and not end else torch.zeros_like(a)
             phi_s, phi_sa = phi("state", obs, None, info), phi("action", obs, a, info)
-            phi_next = 0.0 if term else phi("state", obs2, None, info2)
-            phi_next_sa = 0.0 if term or code != shaping.AHEAD else phi("action", obs2, a2, info2)
+            phi_next = 0.0 if end else phi("state", obs2, None, info2)
+            phi_next_sa = 0.0 if end or code != shaping.AHEAD else phi("action", obs2, a2, info2)
             x = torch.stack([x_of(obs), x_of(obs2)])
             v = value(x)[:, 0]
             out = policy(x[0])
-            logp = log_prob(head, out, a)
+            if algo.log_prob == "clipped_density":
+                clipped = torch.clamp(a, torch.as_tensor(head.low, dtype=dtype), torch.as_tensor(head.high, dtype=dtype))
+                logp = torch.log(torch.exp(log_prob(head, out, clipped)) + DENSITY_FLOOR)
+            else:
+                logp = log_prob(head, out, a)
             shaped, delta, target = shaping.shaped_td.py_func(
-                code, float(r), algo.gamma, float(term), phi_s, phi_next, phi_sa, phi_next_sa, phi_prev,
-                v[0].detach(), v[1].detach())
+                code, float(r), algo.gamma, float(end), phi_s, phi_next, phi_sa, phi_next_sa, phi_prev,
+                v[0].detach(), v[1].detach(), 0.0, algo.lookback_addback)
             opt_pi.zero_grad()
             opt_v.zero_grad()
-            (-(delta * v[0]) - target * logp).backward()
+            (-(delta * v[0]) * critic_scale - target * logp).backward()
             diag_sum += step_diagnostics(head, out, delta, v[0], float(shaped) - float(r), policy, value)
             opt_pi.step()
             opt_v.step()

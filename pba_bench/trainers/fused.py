@@ -5,7 +5,7 @@ both MLPs, and Adam with the agent's own learning rates; and, in another, the po
 Why compiled by hand: the torch batched trainer spent its time in Python and in per-op overhead
 (dozens of small tensor ops per lockstep), and torch's float32 GEMM takes CPU-specific MKL paths,
 so its curves differed in the 7th digit on another CPU. Here every sum runs in a fixed order, no
-fastmath (so no reassociation or FMA contraction), and tanh, exp and log are this module's own,
+fastmath (so no reassociation or FMA contraction), and tanh, ELU, exp and log are this module's own,
 built from +, -, *, / and exact scaling by powers of two (glibc's libm picks FMA variants by CPU
 at load time). The layers, their gradients and Adam run in the parameters' dtype (float32 by
 default: 8 lanes per AVX2 vector); the transcendentals and the per-agent scalars (TD error, the
@@ -35,6 +35,8 @@ HALF_LOG_2PI = 0.91893853320467274178  # log(sqrt(2 pi)), as torch's Normal.log_
 SIGMA_FLOOR = 1e-5
 SOFTPLUS_THRESHOLD = 20.0  # torch's softplus: x itself above it
 GAUSSIAN, CATEGORICAL = 0, 1
+TANH, ELU, RELU = 0, 1, 2  # config.ACTIVATIONS, in order
+DENSITY_FLOOR = 1e-5  # log_prob=clipped_density: log(density + 1e-5), as the authors' actor loss
 
 
 # Exact powers of two for exp_'s scaling (2**-1075 rounds to 0): a table lookup, where ldexp is a
@@ -149,6 +151,40 @@ def tanh_(x):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
+def elu_(x):
+    """ELU (alpha 1): x above 0, e**x - 1 at or below, to a few ulp and without a branch (as
+    ``tanh_``): expm1 by its Taylor series for |x| < 1/2, else e**x - 1 by the reduction of
+    ``exp_`` (x clamped to -50, where e**x - 1 rounds to -1). NaN stays NaN."""
+    z = -50.0 if x < -50.0 else (0.0 if x > 0.0 else x)
+    m = 1.0 + z * (1.0 / 18.0)
+    m = 1.0 + z * (1.0 / 17.0) * m
+    m = 1.0 + z * (1.0 / 16.0) * m
+    m = 1.0 + z * (1.0 / 15.0) * m
+    m = 1.0 + z * (1.0 / 14.0) * m
+    m = 1.0 + z * (1.0 / 13.0) * m
+    m = 1.0 + z * (1.0 / 12.0) * m
+    m = 1.0 + z * (1.0 / 11.0) * m
+    m = 1.0 + z * (1.0 / 10.0) * m
+    m = 1.0 + z * (1.0 / 9.0) * m
+    m = 1.0 + z * (1.0 / 8.0) * m
+    m = 1.0 + z * (1.0 / 7.0) * m
+    m = 1.0 + z * (1.0 / 6.0) * m
+    m = 1.0 + z * (1.0 / 5.0) * m
+    m = 1.0 + z * (1.0 / 4.0) * m
+    m = 1.0 + z * (1.0 / 3.0) * m
+    m = 1.0 + z * 0.5 * m
+    small = z * m
+    t = z * INV_LN2 - 0.5  # z <= 0: k = round(z / ln 2), as in tanh_
+    k = int(t)
+    k = -80 if k < -80 else k
+    k = 0 if k > 0 else k
+    r = (z - k * LN2_HI) - k * LN2_LO
+    large = _exp_reduced(r) * POW2[k + POW2_BIAS] - 1.0
+    e = small if z > -0.5 else large
+    return x if x > 0.0 else e
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
 def softplus_(x):
     """torch's softplus (beta 1, threshold 20): x above the threshold, log1p(exp(x)) below."""
     if x > SOFTPLUS_THRESHOLD:
@@ -168,9 +204,10 @@ def softplus_grad_(x):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _forward(w, w_off, b_off, sizes, acts):
-    """One MLP (parameters ``w``, one agent's row) at acts[0, :sizes[0]]: acts[l + 1] = tanh(acts[l] @ W_l
-    + b_l), the last layer linear. Each output sums its terms in input order (vectorised across outputs)."""
+def _forward(w, w_off, b_off, sizes, acts, act):
+    """One MLP (parameters ``w``, one agent's row) at acts[0, :sizes[0]]: acts[l + 1] = f(acts[l] @ W_l
+    + b_l), f the activation ``act`` (TANH, ELU or RELU), the last layer linear. Each output sums its
+    terms in input order (vectorised across outputs)."""
     layers = sizes.shape[0] - 1
     for li in range(layers):
         fin, fout = sizes[li], sizes[li + 1]
@@ -184,16 +221,24 @@ def _forward(w, w_off, b_off, sizes, acts):
             row = w[w0 + k * fout:w0 + (k + 1) * fout]
             for j in range(fout):
                 y[j] += xk * row[j]
-        if li < layers - 1:
-            for j in range(fout):
-                y[j] = tanh_(y[j])
+        if li < layers - 1:  # one loop per activation, each vectorised
+            if act == TANH:
+                for j in range(fout):
+                    y[j] = tanh_(y[j])
+            elif act == ELU:
+                for j in range(fout):
+                    y[j] = elu_(y[j])
+            else:
+                for j in range(fout):
+                    y[j] = y[j] if y[j] > 0 else 0  # torch's relu (NaN stays NaN)
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _backward(w, w_off, b_off, sizes, acts, g, spare, grad):
+def _backward(w, w_off, b_off, sizes, acts, act, g, spare, grad):
     """Write dL/dparams of one MLP into ``grad`` (one agent's row; each entry written once) given
-    g = dL/d(output) of the MLP whose activations are ``acts`` (``spare``: scratch as wide as the
-    widest layer; g is overwritten)."""
+    g = dL/d(output) of the MLP whose activations are ``acts`` and activation ``act`` (``spare``:
+    scratch as wide as the widest layer; g is overwritten). Each activation's derivative is read
+    from its output h: tanh 1 - h**2; ELU 1 above 0, h + 1 (= e**x) at or below; ReLU 1 where h > 0."""
     layers = sizes.shape[0] - 1
     for li in range(layers - 1, -1, -1):
         fin, fout = sizes[li], sizes[li + 1]
@@ -217,9 +262,17 @@ def _backward(w, w_off, b_off, sizes, acts, g, spare, grad):
                 column = w[w0 + j:w0 + fin * fout:fout]
                 for k in range(fin):
                     s[k] += column[k] * gj
-            for k in range(fin):
-                h = acts[li, k]
-                g[k] = s[k] - s[k] * h * h  # s (1 - h**2), without a float64 literal
+            if act == TANH:
+                for k in range(fin):
+                    h = acts[li, k]
+                    g[k] = s[k] - s[k] * h * h  # s (1 - h**2), without a float64 literal
+            elif act == ELU:
+                for k in range(fin):
+                    h = acts[li, k]
+                    g[k] = s[k] if h > 0 else s[k] * h + s[k]  # s (h + 1)
+            else:
+                for k in range(fin):
+                    g[k] = s[k] if acts[li, k] > 0 else s[k] - s[k]  # 0 (NaN stays NaN)
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
@@ -236,17 +289,28 @@ def _softmax_scale(out, n):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _head(out, kind, n, action, dlp):
-    """log pi(action) from the policy's outputs, and d log pi / d outputs into ``dlp``."""
+def _head(out, kind, n, action, dlp, clipped, low, high):
+    """log pi(action) from the policy's outputs, and d log pi / d outputs into ``dlp``; with
+    ``clipped`` (Gaussian only) log(p(clip(action)) + 1e-5) instead, p the density, clipped to
+    [low, high] (log_prob=clipped_density)."""
     if kind == GAUSSIAN:
         lp = 0.0
         for d in range(n):
             mu, rho = out[d], out[n + d]
             sigma = softplus_(rho) + SIGMA_FLOOR
-            z = action[d] - mu
+            a = action[d]
+            if clipped:
+                a = low[d] if a < low[d] else (high[d] if a > high[d] else a)
+            z = a - mu
             lp += -(z * z) / (2.0 * sigma * sigma) - log_(sigma) - HALF_LOG_2PI
             dlp[d] = z / (sigma * sigma)
             dlp[n + d] = (z * z / (sigma * sigma * sigma) - 1.0 / sigma) * softplus_grad_(rho)
+        if clipped:  # d log(p + c) = p / (p + c) d log p
+            density = exp_(lp)
+            scale = density / (density + DENSITY_FLOOR)
+            for j in range(2 * n):
+                dlp[j] = dlp[j] * scale
+            return log_(density + DENSITY_FLOOR)
         return lp
     a = int(action[0])
     m, total = _softmax_scale(out, n)
@@ -307,25 +371,28 @@ DIAGNOSTICS = 6  # diag[i]: |delta|, V(s), policy entropy, |F|, actor and critic
 # one lockstep's transition per agent; the agents' own constants; Adam's step constants (in the
 # parameters' dtype); the scratch buffers.
 Params = namedtuple("Params", "p m v")
-Layout = namedtuple("Layout", "n_policy pi_w pi_b pi_sizes v_w v_b v_sizes kind n_act")
+Layout = namedtuple("Layout", "n_policy pi_w pi_b pi_sizes pi_act v_w v_b v_sizes v_act kind n_act low high")
 Transition = namedtuple("Transition", "x x2 action reward terminated phi_s phi_next phi_sa phi_next_sa phi_prev")
-Agents = namedtuple("Agents", "codes gamma lr_actor lr_critic active")
+# per agent: its options too (lookback_addback, log_prob=clipped_density, adam=tf, the critic
+# gradient's factor: 1 for half_squared, 2 for squared)
+Agents = namedtuple("Agents", "codes gamma lr_actor lr_critic active addback clipped tf_adam critic_scale")
 AdamStep = namedtuple("AdamStep", "one_minus_b1 b2 one_minus_b2 eps inv_bc1 bc2_sqrt")
 Scratch = namedtuple("Scratch", "acts acts2 policy_acts cached g spare grad")
 
 
 @numba.njit(cache=True, parallel=True, error_model="numpy")
 def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
-    """One AC-PBA update of every active agent, in place; ``shaped[i]`` = r + F, ``diverged[i]`` set
+    """One AC-PBA update of every active agent, in place, with each agent's options (``Agents``: the
+    look-back add-back, the clipped density, TF's Adam, the critic gradient's factor); ``shaped[i]`` = r + F, ``diverged[i]`` set
     (and the update skipped) when the agent's loss term is not finite; ``diag[i]`` the update's
     diagnostics (``DIAGNOSTICS`` columns, read from what the update computed and never fed back;
     a diag of no columns skips them).
     ``scratch.policy_acts[i]`` holds the policy's activations at s when ``scratch.cached[i]``
     (``sample`` computed them with these parameters)."""
     p, m, v = params
-    n_policy, pi_w, pi_b, pi_sizes, v_w, v_b, v_sizes, kind, n_act = layout
+    n_policy, pi_w, pi_b, pi_sizes, pi_act, v_w, v_b, v_sizes, v_act, kind, n_act, low, high = layout
     x, x2, action, reward, terminated, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev = step
-    codes, gamma, lr_actor, lr_critic, active = agents
+    codes, gamma, lr_actor, lr_critic, active, addback, clipped, tf_adam, critic_scale = agents
     one_minus_b1, b2, one_minus_b2, eps, inv_bc1, bc2_sqrt = adam
     acts, acts2, policy_acts, cached, g, spare, grad = scratch
     n_agents = p.shape[0]
@@ -337,21 +404,21 @@ def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
             acts[i, 0, k] = x[i, k]
             acts2[i, 0, k] = x2[i, k]
         w = p[i]
-        _forward(w, v_w, v_b, v_sizes, acts[i])
+        _forward(w, v_w, v_b, v_sizes, acts[i], v_act)
         v_s = acts[i, v_sizes.shape[0] - 1, 0]
-        _forward(w, v_w, v_b, v_sizes, acts2[i])
+        _forward(w, v_w, v_b, v_sizes, acts2[i], v_act)
         v_next = acts2[i, v_sizes.shape[0] - 1, 0]
         sh, delta, target = shaping.shaped_td(codes[i], reward[i], gamma[i], terminated[i], phi_s[i], phi_next[i],
-                                              phi_sa[i], phi_next_sa[i], phi_prev[i], v_s, v_next)
+                                              phi_sa[i], phi_next_sa[i], phi_prev[i], v_s, v_next, 0.0, addback[i])
         shaped[i] = sh
         pa = policy_acts[i]
         if not cached[i]:  # the value's activations at s' are no longer needed: acts2 takes the policy's
             pa = acts2[i]
             for k in range(width):
                 pa[0, k] = x[i, k]
-            _forward(w, pi_w, pi_b, pi_sizes, pa)
+            _forward(w, pi_w, pi_b, pi_sizes, pa, pi_act)
         out = pa[pi_sizes.shape[0] - 1]
-        lp = _head(out, kind, n_act, action[i], spare[i, 1])
+        lp = _head(out, kind, n_act, action[i], spare[i, 1], clipped[i], low, high)
         term = delta * v_s + target * lp
         if not (term - term == 0.0):  # nan or inf
             diverged[i] = True
@@ -359,9 +426,9 @@ def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
         gr, mi, vi = grad[i], m[i], v[i]
         for j in range(pi_sizes[pi_sizes.shape[0] - 1]):
             g[i, j] = -target * spare[i, 1, j]
-        _backward(w, pi_w, pi_b, pi_sizes, pa, g[i], spare[i, 0], gr)
-        g[i, 0] = -delta
-        _backward(w, v_w, v_b, v_sizes, acts[i], g[i], spare[i, 0], gr)
+        _backward(w, pi_w, pi_b, pi_sizes, pa, pi_act, g[i], spare[i, 0], gr)
+        g[i, 0] = -delta * critic_scale[i]
+        _backward(w, v_w, v_b, v_sizes, acts[i], v_act, g[i], spare[i, 0], gr)
         if diag.shape[1] > 0:  # (N, 0) with diagnostics=false: nothing computed
             diag[i, 0] = abs(delta)
             diag[i, 1] = v_s
@@ -369,6 +436,17 @@ def update(params, layout, step, agents, adam, scratch, shaped, diverged, diag):
             diag[i, 3] = abs(sh - reward[i])
             diag[i, 4] = _norm(gr, 0, n_policy)
             diag[i, 5] = _norm(gr, n_policy, gr.shape[0])
+        if tf_adam[i]:  # TF1's ApplyAdam: alpha = lr sqrt(1 - b2**t) / (1 - b1**t), then m alpha / (sqrt(v) + eps)
+            alpha_actor, alpha_critic = lr_actor[i] * (bc2_sqrt * inv_bc1), lr_critic[i] * (bc2_sqrt * inv_bc1)
+            for k in range(gr.shape[0]):
+                gk = gr[k]
+                mk = mi[k] + (gk - mi[k]) * one_minus_b1
+                vk = vi[k] + (gk * gk - vi[k]) * one_minus_b2
+                mi[k] = mk
+                vi[k] = vk
+                alpha = alpha_actor if k < n_policy else alpha_critic
+                w[k] = w[k] - (mk * alpha) / (math.sqrt(vk) + eps)
+            continue
         step_actor, step_critic = lr_actor[i] * inv_bc1, lr_critic[i] * inv_bc1
         for k in range(gr.shape[0]):
             gk = gr[k]
@@ -385,13 +463,14 @@ def sample(p, layout, x, agents, noise, acts, out_action):
     """Policy samples for ``agents`` at encoded observations ``x``: mean + std * noise (n_act normals
     per agent) or the categorical's inverse CDF at one uniform; ``out_action[i]`` set for those
     agents, and their policy activations left in ``acts[i]``."""
-    pi_w, pi_b, pi_sizes, kind, n_act = layout.pi_w, layout.pi_b, layout.pi_sizes, layout.kind, layout.n_act
+    pi_w, pi_b, pi_sizes, pi_act = layout.pi_w, layout.pi_b, layout.pi_sizes, layout.pi_act
+    kind, n_act = layout.kind, layout.n_act
     width = x.shape[1]
     for t in prange(agents.shape[0]):
         i = agents[t]
         for k in range(width):
             acts[i, 0, k] = x[i, k]
-        _forward(p[i], pi_w, pi_b, pi_sizes, acts[i])
+        _forward(p[i], pi_w, pi_b, pi_sizes, acts[i], pi_act)
         out = acts[i, pi_sizes.shape[0] - 1]
         if kind == GAUSSIAN:
             for d in range(n_act):

@@ -150,10 +150,25 @@ def _validate_td_control(cfg) -> None:
     load("pba_bench.trainers.td_control:check_q_init")(cfg)
 
 
+AC_NN_CHOICES = {"activation": config.ACTIVATIONS, "init": config.INITS, "input_scaling": config.INPUT_SCALINGS,
+                 "truncation": config.TRUNCATIONS, "log_prob": config.LOG_PROBS, "adam": config.ADAMS,
+                 "critic_loss": config.CRITIC_LOSSES}
+
+
 def _validate_ac_nn(cfg) -> None:
-    require(all(h >= 1 for h in cfg.algo.hidden) and len(cfg.algo.hidden) >= 1, "algo.hidden",
-            list(cfg.algo.hidden), "a list of layer sizes, each >= 1")
-    require(cfg.algo.dtype in ("float32", "float64"), "algo.dtype", cfg.algo.dtype, "float32 or float64")
+    a = cfg.algo
+    for key in ("hidden", "actor_hidden", "critic_hidden"):
+        sizes = a[key]
+        if sizes is None and key != "hidden":
+            continue
+        require(sizes is not None and len(sizes) >= 1 and all(h >= 1 for h in sizes), f"algo.{key}",
+                None if sizes is None else list(sizes),
+                "a list of layer sizes, each >= 1" + ("" if key == "hidden" else " (null: algo.hidden)"))
+    require(a.dtype in ("float32", "float64"), "algo.dtype", a.dtype, "float32 or float64")
+    for key, allowed in AC_NN_CHOICES.items():
+        require(a[key] in allowed, f"algo.{key}", a[key], f"one of {list(allowed)}")
+    if a.input_scaling == "standardize" or a.log_prob == "clipped_density":  # the only two that read the spaces
+        load("pba_bench.trainers.ac_nn:check_spaces_for_options")(cfg)
 
 
 SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO", "sb3_dqn": "DQN"}  # algo name -> stable_baselines3 class
@@ -200,7 +215,8 @@ def _external(name: str) -> Callable:
 
 # Keys in which lockstep members may differ: each agent has its own seed, scheme, potential and rates.
 AC_NN_BATCHABLE = ("seed", "scheme.name", "scheme.potential", "scheme.state_potential", "scheme.action_potential",
-                   "scheme.potential_kwargs.*", "algo.lr_actor", "algo.lr_critic")
+                   "scheme.potential_kwargs.*", "algo.lr_actor", "algo.lr_critic", "algo.init", "algo.input_scaling",
+                   "algo.truncation", "algo.log_prob", "algo.lookback_addback", "algo.adam", "algo.critic_loss")
 _SB3 = dict(schema=config.Sb3Config, schema_name="sb3_schema", trainer="pba_bench.trainers.sb3:train_run",
             observations=ANY, actions=ANY, schemes=("none", "pbrs", "back"), reproducible_on=ITS_CPU,
             validate=_validate_sb3, greedy="pba_bench.trainers.sb3:greedy", sampler="pba_bench.trainers.sb3:sampler")

@@ -1,0 +1,242 @@
+"""The authors' mountain-car notebook as Table 1's second anchor: the printout check, Table 1 under
+``setting=authors_code env=mountain_car``, and the ablation from ``setting=paper_text``.
+
+    python scripts/authors_code_mountain_car.py                 # into outputs/authors_code/mountain_car/
+    python scripts/authors_code_mountain_car.py --tables-only   # rebuild the tables from the runs
+    python scripts/authors_code_mountain_car.py --check-resume  # each committed sweep resumes as complete
+
+Both sweeps are ordinary ``pba-bench -m`` multiruns (resumable: rerunning trains only what is
+missing). The notebook's own printed episodes are ``notebook_printout.csv`` (made by
+``scripts/notebook_printout.py`` from the notebook). Then ``printout.md``/``.csv`` and
+``table1.md``/``.csv`` and ``ablation.md``/``.csv`` are written, and the MANIFEST.
+"""
+
+from __future__ import annotations
+
+import argparse
+import subprocess
+import sys
+import tempfile
+import time
+from pathlib import Path
+
+import numpy as np
+import pandas as pd
+from scipy import stats as sps
+
+from pba_bench import metrics, packed
+from pba_bench.report import stats
+from pba_bench.report.collect import collect
+
+ROOT = Path(__file__).resolve().parents[1]
+AUTHORS = ["setting=authors_code", "env=mountain_car"]
+PRINTOUT_SEEDS = "seed=0-49"
+TABLE1_SEEDS = "seed=0-9"  # the paper's count
+SCHEMES = "scheme=none,pbrs,ahead,back"
+PAPER_TEXT = ROOT / "outputs/paper/mountain_car"  # Table 1 under setting=paper_text (30 seeds)
+PAPER = {"none": 10, "pbrs": 20, "ahead": 40, "back": 100}  # the paper's Table 1, % of 10 runs converged
+# Ablation (a): from setting=paper_text, each difference switched on alone (the authors' value), for
+# none, look-ahead and look-back (a switch that cannot act on a scheme is not run for it). The
+# baseline cell is outputs/paper/mountain_car's same seeds. 64-wide networks except the
+# architecture switch, whose 400-wide critic costs 17x an agent-step: 10 seeds there, 20 elsewhere.
+SWITCHES = {
+    "architecture": (["algo.actor_hidden=[40,40]", "algo.critic_hidden=[400,400]"], "none,ahead,back", "0-9"),
+    "activation": (["algo.activation=elu"], "none,ahead,back", "0-19"),
+    "init": (["algo.init=glorot_zero_bias"], "none,ahead,back", "0-19"),
+    "input_scaling": (["algo.input_scaling=standardize"], "none,ahead,back", "0-19"),
+    "truncation": (["algo.truncation=terminal"], "none,ahead,back", "0-19"),
+    "log_prob": (["algo.log_prob=clipped_density"], "none,ahead,back", "0-19"),
+    "lookback_addback": (["algo.lookback_addback=true"], "back", "0-19"),
+    "adam": (["algo.adam=tf"], "none,ahead,back", "0-19"),
+    "critic_loss": (["algo.critic_loss=squared"], "none,ahead,back", "0-19"),
+    "potential": (["scheme.action_potential=pba_bench.paper_potentials:mountain_car_authors_pba"], "ahead,back", "0-19"),
+}
+SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"
+WINDOW, MIN_SUCCESSES = 10, 8  # env=mountain_car's convergence rule
+SOLVED_WINDOW, SOLVED_MEAN = 100, 90.0  # gym's: a mean of 100 consecutive episodes >= 90
+
+
+def sweep(out: Path, overrides: list[str], check_resume: bool) -> None:
+    """One resumable multirun on both cores; with ``check_resume``, on a copy, requiring "launching 0"."""
+    if check_resume:
+        with tempfile.TemporaryDirectory() as tmp:
+            copy = Path(tmp) / out.name
+            packed.copy(out, copy)  # a packed sweep comes out of its archive
+            cmd = ["pba-bench", "-m", *overrides, SUBDIR, f"hydra.sweep.dir={copy}"]
+            text = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True).stdout
+        line = next((t for t in text.splitlines() if "already complete" in t), "no resume line")
+        print(f"== {out.relative_to(ROOT)}: {line}", flush=True)
+        if not line.endswith("launching 0"):
+            raise SystemExit(f"{out} does not resume as complete")
+        return
+    cmd = ["pba-bench", "-m", "hydra/launcher=parallel", *overrides, SUBDIR, f"hydra.sweep.dir={out}"]
+    print("$", " ".join(cmd), flush=True)
+    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+
+
+def per_run(curves: dict[object, pd.DataFrame]) -> pd.DataFrame:
+    """Per run, from its curve: goal episodes, first-100 mean return, episodes to converge by the
+    env's rule (NaN: never), gym's solved rule, the last episode's return."""
+    rows = []
+    for run, c in curves.items():
+        ret, goal = c.env_return.to_numpy(float), c.reached_goal.to_numpy(bool)
+        n = metrics.episodes_to_converge_by_successes(goal, WINDOW, MIN_SUCCESSES)
+        trailing = np.convolve(ret, np.ones(SOLVED_WINDOW) / SOLVED_WINDOW, mode="valid")
+        rows.append({"run": run, "goal_episodes": int(goal.sum()), "first100": metrics.early_return(ret, 100),
+                     "episodes_to_converge": np.nan if n is None else n, "converged": n is not None,
+                     "solved": bool((trailing >= SOLVED_MEAN).any()), "last_return": ret[-1]})
+    return pd.DataFrame(rows)
+
+
+def ours(folder: Path) -> tuple[pd.DataFrame, pd.DataFrame]:
+    """(runs with their config columns, per-run measures) of a sweep folder."""
+    col = collect([folder])
+    measures = per_run({r: col.curves[r] for r in col.runs.run})
+    return col.runs, measures.merge(col.runs[["run", "seed", "scheme.name"]], on="run")
+
+
+def printout(out: Path) -> tuple[str, pd.DataFrame]:
+    notebook = pd.read_csv(out / "notebook_printout.csv")
+    theirs = per_run({run: g for run, g in notebook.groupby("run")}).assign(source="notebook (10 printed runs)")
+    _, mine = ours(out / "printout")
+    mine = mine.sort_values("seed").assign(source=f"ours ({len(mine)} seeds)")
+    both = pd.concat([theirs, mine], ignore_index=True)
+    lines = ["# The authors' mountain-car printout, rerun", "",
+             f"`setting=authors_code env=mountain_car scheme=back`, seeds {mine.seed.min()}-{mine.seed.max()} x 250 "
+             "episodes, beside the notebook's 10 printed runs (look-back, 250 episodes each; "
+             "`notebook_printout.csv`). Converged: the goal in >= 8 of the last 10 episodes from then on; "
+             "solved: gym's rule, a mean of 100 consecutive episodes >= 90.", "",
+             "| measure | notebook: mean (per run) | ours: mean (95 % CI) | two-sided Mann-Whitney U p | "
+             "ours: disjoint 10-seed means, min–max |", "|---|---|---|---|---|"]
+    for key, label in [("goal_episodes", "goal episodes of 250"), ("first100", "mean return, first 100 episodes"),
+                       ("episodes_to_converge", "episodes to converge (median; never = 250+)"),
+                       ("last_return", "last episode's return")]:
+        a = theirs[key].to_numpy(float)
+        b = mine[key].to_numpy(float)
+        if key == "episodes_to_converge":
+            a, b = np.nan_to_num(a, nan=251.0), np.nan_to_num(b, nan=251.0)  # never: after the budget, for ranks
+            centre_a, centre_b = np.median(a), np.median(b)
+            tens = np.median(b[: len(b) // 10 * 10].reshape(-1, 10), axis=1)
+            ci = ""
+        else:
+            centre_a, centre_b = a.mean(), b.mean()
+            tens = b[: len(b) // 10 * 10].reshape(-1, 10).mean(axis=1)
+            lo, hi = stats.bootstrap_mean_ci(b)
+            ci = f" ({lo:.1f}, {hi:.1f})"
+        p = sps.mannwhitneyu(a, b, alternative="two-sided").pvalue
+        each = ", ".join(f"{v:.0f}" if key in ("goal_episodes", "episodes_to_converge") else f"{v:.1f}" for v in a)
+        lines.append(f"| {label} | {centre_a:.1f} ({each}) "
+                     f"| {centre_b:.1f}{ci} | {p:.3f} | {tens.min():.1f}–{tens.max():.1f} |")
+    for key, label in [("solved", "solved (gym's rule)"), ("converged", "converged (our rule)")]:
+        lines.append(f"| {label} | {int(theirs[key].sum())} of {len(theirs)} | {int(mine[key].sum())} of {len(mine)} "
+                     f"| — | — |")
+    goal_share = 100 * mine.goal_episodes.sum() / (250 * len(mine))
+    lines += ["", f"All episodes: the notebook reached the goal in {100 * theirs.goal_episodes.sum() / 2500:.1f} % "
+              f"of its 2,500, ours in {goal_share:.1f} % of {250 * len(mine):,}.", ""]
+    return "\n".join(lines), both
+
+
+def table1(out: Path) -> tuple[str, pd.DataFrame]:
+    rows = []
+    for label, folder in [("paper_text", PAPER_TEXT), ("authors_code", out / "table1")]:
+        _, m = ours(folder)
+        for scheme, g in m.groupby("scheme.name"):
+            n = len(g)
+            conv, solved = int(g.converged.sum()), int(g.solved.sum())
+            (clo, chi), (slo, shi) = stats.wilson_interval(conv, n), stats.wilson_interval(solved, n)
+            rows.append({"setting": label, "scheme": scheme, "runs": n, "converged_pct": 100 * conv / n,
+                         "converged_ci_low": 100 * clo, "converged_ci_high": 100 * chi,
+                         "solved_pct": 100 * solved / n, "solved_ci_low": 100 * slo, "solved_ci_high": 100 * shi,
+                         "episodes_to_converge_median": g.episodes_to_converge.median(),
+                         "first100": g.first100.mean()})
+    table = pd.DataFrame(rows)
+    lines = ["# Table 1 under the authors' settings", "",
+             "Mountain car, 250 episodes; converged: the goal in >= 8 of the last 10 episodes from then on; "
+             "solved: gym's rule (a mean of 100 consecutive episodes >= 90). `paper_text`: "
+             "`outputs/paper/mountain_car`; `authors_code`: `table1/` here (95 % Wilson intervals).", "",
+             "| scheme | paper (10 runs) | `paper_text`: converged | `authors_code`: converged | "
+             "`authors_code`: solved | `authors_code`: median episodes to converge | `authors_code`: first-100 return |",
+             "|---|---|---|---|---|---|---|"]
+    t = table.set_index(["setting", "scheme"])
+    for scheme in ("none", "pbrs", "ahead", "back"):
+        p, a = t.loc[("paper_text", scheme)], t.loc[("authors_code", scheme)]
+        med = "—" if np.isnan(a.episodes_to_converge_median) else f"{a.episodes_to_converge_median:g}"
+        lines.append(f"| {scheme} | {PAPER[scheme]} % | {p.converged_pct:.0f} % of {p.runs} "
+                     f"({p.converged_ci_low:.0f}–{p.converged_ci_high:.0f}) | {a.converged_pct:.0f} % of {a.runs} "
+                     f"({a.converged_ci_low:.0f}–{a.converged_ci_high:.0f}) | {a.solved_pct:.0f} % "
+                     f"({a.solved_ci_low:.0f}–{a.solved_ci_high:.0f}) | {med} | {a.first100:.1f} |")
+    return "\n".join(lines) + "\n", table
+
+
+def ablation(out: Path) -> tuple[str, pd.DataFrame]:
+    """Each switch's cell against the paper_text runs of the same seeds: converged % (our rule and
+    gym's), its difference with a bootstrap CI and permutation p, and look-back's median episodes."""
+    _, base = ours(PAPER_TEXT)
+    rows = []
+    for switch, (_, schemes, seeds) in SWITCHES.items():
+        _, cell = ours(out / "ablation" / f"paper_text+{switch}")
+        for scheme, c in cell.groupby("scheme.name"):
+            b = base[(base["scheme.name"] == scheme) & base.seed.isin(c.seed)]
+            d = stats.compare_means(c.converged.astype(float), b.converged.astype(float))
+            rows.append({"switched": switch, "scheme": scheme, "seeds": seeds, "runs": len(c),
+                         "converged_pct": 100 * c.converged.mean(), "baseline_converged_pct": 100 * b.converged.mean(),
+                         "d_converged_pct": 100 * d["diff"], "d_ci_low": 100 * d["ci_low"],
+                         "d_ci_high": 100 * d["ci_high"], "p_value": d["p_value"],
+                         "solved_pct": 100 * c.solved.mean(), "baseline_solved_pct": 100 * b.solved.mean(),
+                         "episodes_to_converge_median": c.episodes_to_converge.median(),
+                         "baseline_episodes_to_converge_median": b.episodes_to_converge.median(),
+                         "first100": c.first100.mean(), "baseline_first100": b.first100.mean()})
+    table = pd.DataFrame(rows)
+    lines = ["# Ablation (a): from the paper's text, one difference of the authors' code switched on", "",
+             "Mountain car, 250 episodes, `setting=paper_text` with one switch (the notebook's value); the baseline "
+             "is `outputs/paper/mountain_car` at the same seeds. Converged: our rule; Δ with a 95 % bootstrap CI "
+             "and a two-sided permutation p. A Δ whose interval holds 0 cannot be told from noise.", "",
+             "| switched | scheme | seeds | converged | Δ converged vs paper_text (95 % CI) | p | solved (gym) | "
+             "median episodes to converge (paper_text's) | first-100 return (paper_text's) |",
+             "|---|---|---|---|---|---|---|---|---|"]
+    for _, r in table.iterrows():
+        med = "—" if np.isnan(r.episodes_to_converge_median) else f"{r.episodes_to_converge_median:g}"
+        bmed = "—" if np.isnan(r.baseline_episodes_to_converge_median) else f"{r.baseline_episodes_to_converge_median:g}"
+        ci = "" if np.isnan(r.d_ci_low) else f" ({r.d_ci_low:+.0f}, {r.d_ci_high:+.0f})"
+        lines.append(f"| {r.switched} | {r.scheme} | {r.seeds} | {r.converged_pct:.0f} % | {r.d_converged_pct:+.0f}{ci} "
+                     f"| {r.p_value:.3f} | {r.solved_pct:.0f} % | {med} ({bmed}) | {r.first100:.1f} ({r.baseline_first100:.1f}) |")
+    return "\n".join(lines) + "\n", table
+
+
+def main() -> None:
+    parser = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    parser.add_argument("--out", type=Path, default=ROOT / "outputs/authors_code/mountain_car")
+    parser.add_argument("--tables-only", action="store_true")
+    parser.add_argument("--check-resume", action="store_true")
+    args = parser.parse_args()
+    out = args.out.resolve()
+    tic = time.time()
+    if not args.tables_only:
+        sweep(out / "printout", [*AUTHORS, "scheme=back", PRINTOUT_SEEDS, "batch_size=25"], args.check_resume)
+        sweep(out / "table1", [*AUTHORS, SCHEMES, TABLE1_SEEDS, "batch_size=20"], args.check_resume)
+        for switch, (overrides, schemes, seeds) in SWITCHES.items():
+            first, last = map(int, seeds.split("-"))
+            half = -(-len(schemes.split(",")) * (last - first + 1) // 2)  # two jobs: one per core
+            sweep(out / "ablation" / f"paper_text+{switch}", ["setting=paper_text", "env=mountain_car", *overrides,
+                                                              f"scheme={schemes}", f"seed={seeds}", f"batch_size={half}"],
+                  args.check_resume)
+        if args.check_resume:
+            return
+    text, per = printout(out)
+    (out / "printout.md").write_text(text)
+    per.to_csv(out / "printout.csv", index=False)
+    text, table = table1(out)
+    (out / "table1.md").write_text(text)
+    table.to_csv(out / "table1.csv", index=False)
+    text, table = ablation(out)
+    (out / "ablation.md").write_text(text)
+    table.to_csv(out / "ablation.csv", index=False)
+    if not args.tables_only:
+        subprocess.run([sys.executable, "scripts/write_manifest.py", str(out), "--wall-s", str(int(time.time() - tic)),
+                        "--command", "python scripts/authors_code_mountain_car.py", "--pack", "ablation", "printout",
+                        "table1"], check=True, cwd=ROOT)
+    print(f"done in {time.time() - tic:.0f}s: {out}")
+
+
+if __name__ == "__main__":
+    main()
