@@ -161,8 +161,8 @@ def table1(out: Path) -> tuple[str, pd.DataFrame]:
     for scheme in ("none", "pbrs", "ahead", "back"):
         p, a = t.loc[("paper_text", scheme)], t.loc[("authors_code", scheme)]
         med = "—" if np.isnan(a.episodes_to_converge_median) else f"{a.episodes_to_converge_median:g}"
-        lines.append(f"| {scheme} | {PAPER[scheme]} % | {p.converged_pct:.0f} % of {p.runs} "
-                     f"({p.converged_ci_low:.0f}–{p.converged_ci_high:.0f}) | {a.converged_pct:.0f} % of {a.runs} "
+        lines.append(f"| {scheme} | {PAPER[scheme]} % | {p.converged_pct:.0f} % of {p.runs:.0f} "
+                     f"({p.converged_ci_low:.0f}–{p.converged_ci_high:.0f}) | {a.converged_pct:.0f} % of {a.runs:.0f} "
                      f"({a.converged_ci_low:.0f}–{a.converged_ci_high:.0f}) | {a.solved_pct:.0f} % "
                      f"({a.solved_ci_low:.0f}–{a.solved_ci_high:.0f}) | {med} | {a.first100:.1f} |")
     return "\n".join(lines) + "\n", table

@@ -23,5 +23,6 @@ resume outputs/lr_sensitivity/gridworld $SCHEMES seed=0-19 algo.lr_actor=0.2,0.0
 resume outputs/lr_sensitivity/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-19 \
   algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120
 python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
+python scripts/authors_code_mountain_car.py --check-resume || status=1  # its mountain car (outputs/authors_code/mountain_car)
 bash scripts/advice.sh --check-resume || status=1  # DPBA and PIES (outputs/advice)
 exit $status

@@ -147,6 +147,11 @@ from pba_bench.trainers import ac_nn
 algo = AcNNConfig(lr_actor=1e-3)
 members = [ac_nn.Member(s, algo, i) for i, s in enumerate(["none", "pbrs", "ahead", "back"])]
 results = ac_nn.train_batch(MountainCarConfig(max_episode_steps=150), members, 3)
+authors = AcNNConfig(lr_actor=1e-3, actor_hidden=(40, 40), critic_hidden=(400, 400), activation="elu",
+                     init="glorot_zero_bias", input_scaling="standardize", truncation="terminal",
+                     log_prob="clipped_density", lookback_addback=True, adam="tf", critic_loss="squared")
+results += ac_nn.train_batch(MountainCarConfig(max_episode_steps=150),
+                             [ac_nn.Member(s, authors, i) for i, s in enumerate(["ahead", "back"])], 3)
 print(json.dumps([[files.curve_csv_text(r.curve), r.params["actor"].tobytes().hex() + r.params["critic"].tobytes().hex()] for r in results]))
 """
 

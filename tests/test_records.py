@@ -96,6 +96,10 @@ COMMITTED = [
     ("authors_code/ablation/paper_text+learning_rates/ahead_seed3", None),  # curve pruned
     ("authors_code/pjump_authors_code/env.p_jump=0.5,scheme=pbrs,seed=2,setting=authors_code", None),
     ("authors_code/printout/back_seed42", None),
+    # the mountain-car anchor: every notebook option at once (the 400-wide critic), and one switched alone
+    ("authors_code/mountain_car/printout/back_seed3", 2),
+    ("authors_code/mountain_car/table1/ahead_seed1", 2),
+    ("authors_code/mountain_car/ablation/paper_text+adam/none_seed4", 2),
     # the suite: a whole tabular run (its eval.csv compared too), an ac_nn one's first episodes
     ("suite/frozen_lake_8x8/ac_tabular/algo.lr_actor=0.5,algo.lr_critic=0.01,algo=ac_tabular,env=frozen_lake_8x8,"
      "eval_episodes=100,eval_every=300,scheme=back,seed=3", None),

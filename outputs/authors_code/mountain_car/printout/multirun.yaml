@@ -1,0 +1,244 @@
+hydra:
+  run:
+    dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${task}_${env.name}_${scheme.name}_seed${seed}
+  sweep:
+    dir: /work/main/outputs/authors_code/mountain_car/printout
+    subdir: ${scheme.name}_seed${seed}
+  launcher:
+    _target_: hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher
+    n_jobs: -1
+    backend: null
+    prefer: processes
+    require: null
+    verbose: 0
+    timeout: null
+    pre_dispatch: 2*n_jobs
+    batch_size: auto
+    temp_folder: null
+    max_nbytes: null
+    mmap_mode: r
+  sweeper:
+    _target_: hydra_plugins.pba_bench_sweeper.pba_sweeper.PbaSweeper
+    max_batch_size: null
+    params: null
+  help:
+    app_name: ${hydra.job.name}
+    header: '${hydra.help.app_name} is powered by Hydra.
+
+      '
+    footer: 'Powered by Hydra (https://hydra.cc)
+
+      Use --hydra-help to view Hydra specific help
+
+      '
+    template: '${hydra.help.header}
+
+      == Configuration groups ==
+
+      Compose your configuration from those groups (group=option)
+
+
+      $APP_CONFIG_GROUPS
+
+
+      == Config ==
+
+      Override anything in the config (foo.bar=value)
+
+
+      $CONFIG
+
+
+      ${hydra.help.footer}
+
+      '
+  hydra_help:
+    template: 'Hydra (${hydra.runtime.version})
+
+      See https://hydra.cc for more info.
+
+
+      == Flags ==
+
+      $FLAGS_HELP
+
+
+      == Configuration groups ==
+
+      Compose your configuration from those groups (For example, append hydra/job_logging=disabled
+      to command line)
+
+
+      $HYDRA_CONFIG_GROUPS
+
+
+      Use ''--cfg hydra'' to Show the Hydra config.
+
+      '
+    hydra_help: ???
+  hydra_logging:
+    version: 1
+    formatters:
+      simple:
+        format: '[%(asctime)s][HYDRA] %(message)s'
+    handlers:
+      console:
+        class: logging.StreamHandler
+        formatter: simple
+        stream: ext://sys.stdout
+    root:
+      level: INFO
+      handlers:
+      - console
+    loggers:
+      logging_example:
+        level: DEBUG
+    disable_existing_loggers: false
+  job_logging:
+    version: 1
+    formatters:
+      simple:
+        format: '%(message)s'
+    handlers:
+      console:
+        class: logging.StreamHandler
+        formatter: simple
+        stream: ext://sys.stdout
+    root:
+      level: INFO
+      handlers:
+      - console
+    disable_existing_loggers: false
+  env: {}
+  mode: MULTIRUN
+  searchpath: []
+  callbacks:
+    report:
+      _target_: pba_bench.report.callback.ReportCallback
+  output_subdir: .hydra
+  overrides:
+    hydra:
+    - hydra/launcher=parallel
+    - hydra.sweep.subdir=${scheme.name}_seed${seed}
+    - hydra.sweep.dir=/work/main/outputs/authors_code/mountain_car/printout
+    - hydra.mode=MULTIRUN
+    task:
+    - setting=authors_code
+    - env=mountain_car
+    - scheme=back
+    - seed=0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35,36,37,38,39,40,41,42,43,44,45,46,47,48,49
+    - batch_size=25
+  job:
+    name: cli
+    chdir: null
+    override_dirname: env=mountain_car,scheme=back,seed=0,1,2,3,4,5,6,7,8,9,10,11,12,13,14,15,16,17,18,19,20,21,22,23,24,25,26,27,28,29,30,31,32,33,34,35,36,37,38,39,40,41,42,43,44,45,46,47,48,49,setting=authors_code
+    id: ???
+    num: ???
+    config_name: config
+    env_set: {}
+    env_copy: []
+    config:
+      override_dirname:
+        kv_sep: '='
+        item_sep: ','
+        exclude_keys:
+        - name
+        - progress
+        - resume
+        - batch_size
+        - batch_spec
+        - save_policy
+        - save_every
+        - logger
+        - diagnostics
+  runtime:
+    version: 1.3.8
+    version_base: '1.3'
+    cwd: /work/main
+    config_sources:
+    - path: hydra.conf
+      schema: pkg
+      provider: hydra
+    - path: /work/main/pba_bench/conf
+      schema: file
+      provider: main
+    - path: ''
+      schema: structured
+      provider: schema
+    output_dir: ???
+    choices:
+      experiment: null
+      setting: authors_code
+      scheme: back
+      env: mountain_car
+      algo: ac_nn
+      setting@_global_: authors_code/mountain_car
+      hydra/env: default
+      hydra/callbacks: null
+      hydra/job_logging: stdout
+      hydra/hydra_logging: default
+      hydra/hydra_help: default
+      hydra/help: default
+      hydra/sweeper: pba
+      hydra/launcher: parallel
+      hydra/output: default
+  verbose: false
+env:
+  name: mountain_car
+  action_cost: 0.1
+  max_episode_steps: 999
+  default_episodes: 250
+  converge_window: 10
+  converge_min_successes: 8
+  state_potential: pba_bench.paper_potentials:mountain_car_pbrs
+  action_potential: pba_bench.paper_potentials:mountain_car_pba
+scheme:
+  name: back
+  potential: ${scheme.action_potential}
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: pba_bench.paper_potentials:mountain_car_authors_pba
+  lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
+algo:
+  name: ac_nn
+  lr_actor: 1.0e-05
+  lr_critic: 0.00056
+  gamma: 0.99
+  hidden:
+  - 64
+  - 64
+  dtype: float32
+  actor_hidden:
+  - 40
+  - 40
+  critic_hidden:
+  - 400
+  - 400
+  activation: elu
+  init: glorot_zero_bias
+  input_scaling: standardize
+  truncation: terminal
+  log_prob: clipped_density
+  lookback_addback: true
+  adam: tf
+  critic_loss: squared
+seed: 0
+episodes: ${env.default_episodes}
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 25
+batch_spec: null
+setting: authors_code
+eval_every: 0
+eval_episodes: 10
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
