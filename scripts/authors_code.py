@@ -15,7 +15,6 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -26,6 +25,7 @@ import matplotlib.pyplot as plt  # noqa: E402
 import numpy as np  # noqa: E402
 import pandas as pd  # noqa: E402
 
+import study  # noqa: E402  (beside this script)
 from pba_bench import packed  # noqa: E402
 from pba_bench.report import stats, tables  # noqa: E402
 from pba_bench.report.collect import collect  # noqa: E402
@@ -64,22 +64,8 @@ CHECK_RESUME = False  # --check-resume: resume each sweep on a copy and require 
 
 
 def sweep(out: Path, overrides: list[str], subdir: str | None = SUBDIR) -> None:
-    """One resumable multirun on both cores (``subdir=None``: Hydra's folder names, from the overrides)."""
-    if CHECK_RESUME:
-        with tempfile.TemporaryDirectory() as tmp:
-            copy = Path(tmp) / out.name
-            packed.copy(out, copy)  # a cell of the packed ablation comes out of its archive
-            cmd = ["pba-bench", "-m", *overrides, *([subdir] if subdir else []), f"hydra.sweep.dir={copy}"]
-            text = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True).stdout
-        line = next((t for t in text.splitlines() if "already complete" in t), "no resume line")
-        print(f"== {out.relative_to(ROOT) if out.is_relative_to(ROOT) else out}: {line}", flush=True)
-        if not line.endswith("launching 0"):
-            raise SystemExit(f"{out} does not resume as complete")
-        return
-    cmd = ["pba-bench", "-m", "hydra/launcher=parallel", *overrides, *([subdir] if subdir else []),
-           f"hydra.sweep.dir={out}"]
-    print("$", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+    """One of this study's sweeps (``study.sweep``; ``subdir=None``: Hydra's folder names, from the overrides)."""
+    study.sweep(out, overrides, subdir, CHECK_RESUME)
 
 
 def cell_name(setting: str, switched: list[str]) -> str:

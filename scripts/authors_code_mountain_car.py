@@ -16,7 +16,6 @@ from __future__ import annotations
 import argparse
 import subprocess
 import sys
-import tempfile
 import time
 from pathlib import Path
 
@@ -24,7 +23,8 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from pba_bench import metrics, packed
+import study  # noqa: E402  (beside this script)
+from pba_bench import metrics
 from pba_bench.report import stats
 from pba_bench.report.collect import collect
 
@@ -57,21 +57,8 @@ SOLVED_WINDOW, SOLVED_MEAN = 100, 90.0  # gym's: a mean of 100 consecutive episo
 
 
 def sweep(out: Path, overrides: list[str], check_resume: bool) -> None:
-    """One resumable multirun on both cores; with ``check_resume``, on a copy, requiring "launching 0"."""
-    if check_resume:
-        with tempfile.TemporaryDirectory() as tmp:
-            copy = Path(tmp) / out.name
-            packed.copy(out, copy)  # a packed sweep comes out of its archive
-            cmd = ["pba-bench", "-m", *overrides, SUBDIR, f"hydra.sweep.dir={copy}"]
-            text = subprocess.run(cmd, cwd=ROOT, capture_output=True, text=True).stdout
-        line = next((t for t in text.splitlines() if "already complete" in t), "no resume line")
-        print(f"== {out.relative_to(ROOT)}: {line}", flush=True)
-        if not line.endswith("launching 0"):
-            raise SystemExit(f"{out} does not resume as complete")
-        return
-    cmd = ["pba-bench", "-m", "hydra/launcher=parallel", *overrides, SUBDIR, f"hydra.sweep.dir={out}"]
-    print("$", " ".join(cmd), flush=True)
-    subprocess.run(cmd, check=True, cwd=ROOT, stdout=subprocess.DEVNULL)
+    """One of this study's sweeps (``study.sweep``), run folders named by scheme and seed."""
+    study.sweep(out, overrides, SUBDIR, check_resume)
 
 
 def per_run(curves: dict[object, pd.DataFrame]) -> pd.DataFrame:

@@ -111,14 +111,8 @@ def log_(x):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def tanh_(x):
-    """tanh(x) = sign(x) t to a few ulp, with no branch, so that a loop over a layer vectorises (a
-    third of a step's time went to a branchy scalar tanh). Both forms are computed and one selected:
-    t = -m / (2 + m), m = expm1(-2|x|) by its Taylor series, below |x| = 1/2 (no cancellation);
-    else t = (1 - u) / (1 + u), u = exp(-2|x|) as in exp_ with 2**k from the table (|x| clamped to
-    22, where t rounds to 1). NaN stays NaN: the clamp and the table index leave it alone."""
-    a = abs(x)
-    y = -2.0 * a
+def _expm1_taylor(y):
+    """e**y - 1 for |y| up to 1/2: the degree-18 Taylor polynomial, in Horner form (no cancellation)."""
     m = 1.0 + y * (1.0 / 18.0)
     m = 1.0 + y * (1.0 / 17.0) * m
     m = 1.0 + y * (1.0 / 16.0) * m
@@ -136,15 +130,34 @@ def tanh_(x):
     m = 1.0 + y * (1.0 / 4.0) * m
     m = 1.0 + y * (1.0 / 3.0) * m
     m = 1.0 + y * 0.5 * m
-    m = y * m
-    small = -m / (2.0 + m)
-    z = -44.0 if y < -44.0 else y
-    t = z * INV_LN2 - 0.5  # z <= 0: k = round(z / ln 2) by truncation toward zero of t
+    return y * m
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _exp_nonpositive(z, k_min):
+    """e**z for z <= 0 without a branch: k = round(z / ln 2) by truncation toward zero of
+    z / ln 2 - 1/2, clamped to [k_min, 0] (NaN's undefined int is clamped too), then exp_'s
+    reduction and 2**k from the table. z must be >= k_min ln 2 for the clamp to be exact."""
+    t = z * INV_LN2 - 0.5
     k = int(t)
-    k = -64 if k < -64 else k
+    k = k_min if k < k_min else k
     k = 0 if k > 0 else k
     r = (z - k * LN2_HI) - k * LN2_LO
-    u = _exp_reduced(r) * POW2[k + POW2_BIAS]
+    return _exp_reduced(r) * POW2[k + POW2_BIAS]
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def tanh_(x):
+    """tanh(x) = sign(x) t to a few ulp, with no branch, so that a loop over a layer vectorises (a
+    third of a step's time went to a branchy scalar tanh). Both forms are computed and one selected:
+    t = -m / (2 + m), m = expm1(-2|x|) by its Taylor series, below |x| = 1/2 (no cancellation);
+    else t = (1 - u) / (1 + u), u = exp(-2|x|) (|x| clamped to 22, where t rounds to 1). NaN stays
+    NaN: the clamp and the table index leave it alone."""
+    a = abs(x)
+    y = -2.0 * a
+    m = _expm1_taylor(y)
+    small = -m / (2.0 + m)
+    u = _exp_nonpositive(-44.0 if y < -44.0 else y, -64)
     large = (1.0 - u) / (1.0 + u)
     t = small if a < 0.5 else large
     return t if x >= 0.0 else -t
@@ -153,33 +166,11 @@ def tanh_(x):
 @numba.njit(cache=True, inline="always", error_model="numpy")
 def elu_(x):
     """ELU (alpha 1): x above 0, e**x - 1 at or below, to a few ulp and without a branch (as
-    ``tanh_``): expm1 by its Taylor series for |x| < 1/2, else e**x - 1 by the reduction of
-    ``exp_`` (x clamped to -50, where e**x - 1 rounds to -1). NaN stays NaN."""
+    ``tanh_``): expm1 by its Taylor series for |x| < 1/2, else e**x - 1 (x clamped to -50, where
+    e**x - 1 rounds to -1). NaN stays NaN."""
     z = -50.0 if x < -50.0 else (0.0 if x > 0.0 else x)
-    m = 1.0 + z * (1.0 / 18.0)
-    m = 1.0 + z * (1.0 / 17.0) * m
-    m = 1.0 + z * (1.0 / 16.0) * m
-    m = 1.0 + z * (1.0 / 15.0) * m
-    m = 1.0 + z * (1.0 / 14.0) * m
-    m = 1.0 + z * (1.0 / 13.0) * m
-    m = 1.0 + z * (1.0 / 12.0) * m
-    m = 1.0 + z * (1.0 / 11.0) * m
-    m = 1.0 + z * (1.0 / 10.0) * m
-    m = 1.0 + z * (1.0 / 9.0) * m
-    m = 1.0 + z * (1.0 / 8.0) * m
-    m = 1.0 + z * (1.0 / 7.0) * m
-    m = 1.0 + z * (1.0 / 6.0) * m
-    m = 1.0 + z * (1.0 / 5.0) * m
-    m = 1.0 + z * (1.0 / 4.0) * m
-    m = 1.0 + z * (1.0 / 3.0) * m
-    m = 1.0 + z * 0.5 * m
-    small = z * m
-    t = z * INV_LN2 - 0.5  # z <= 0: k = round(z / ln 2), as in tanh_
-    k = int(t)
-    k = -80 if k < -80 else k
-    k = 0 if k > 0 else k
-    r = (z - k * LN2_HI) - k * LN2_LO
-    large = _exp_reduced(r) * POW2[k + POW2_BIAS] - 1.0
+    small = _expm1_taylor(z)
+    large = _exp_nonpositive(z, -80) - 1.0
     e = small if z > -0.5 else large
     return x if x > 0.0 else e
 
