@@ -209,7 +209,18 @@ def config_groups(conf: Path) -> dict[str, tuple[list[str], str | None]]:
             choices.setdefault(group, []).append(path.stem)
     for group, extra in BUILT_IN_CHOICES.items():
         choices[group] = extra + choices.get(group, [])
-    return {g: (c, defaults.get(g)) for g, c in sorted(choices.items())}
+    # conf/<group>/<choice>/<env>.yaml is that choice's file per env (conf/setting/authors_code/),
+    # which config.yaml picks by the env: not a group of its own
+    per_env = [g for g in choices if g.rpartition("/")[2] in choices.get(g.rpartition("/")[0], [])]
+    return {g: (c, defaults.get(g)) for g, c in sorted(choices.items()) if g not in per_env}
+
+
+def per_env_files(conf: Path) -> dict[str, list[str]]:
+    """``group=choice`` -> the envs it has a file for under ``conf/<group>/<choice>/`` (e.g.
+    ``setting=authors_code`` -> puddle_jump, mountain_car)."""
+    groups = config_groups(conf)
+    return {f"{g}={c}": sorted(p.stem for p in (conf / g / c).glob("*.yaml"))
+            for g, (choices, _) in groups.items() for c in choices if (conf / g / c).is_dir()}
 
 
 def help_text() -> str:
@@ -229,6 +240,8 @@ def help_text() -> str:
     for env, algo in own.items():
         if algo:
             by_algo.setdefault(algo, []).append(env)
+    lines += [f"  {' ' * width}  {choice} is defined for env={', '.join(envs)}"
+              for choice, envs in per_env_files(conf).items()]
     lines += ["", *textwrap.wrap("Each env picks its default learner (" + "; ".join(
         f"{', '.join(envs)}: {algo}" for algo, envs in sorted(by_algo.items())) + "); algo= wins.", 100)]
     lines += ["", "Any key is an override too (env.p_jump=0.5, algo.lr_actor=0.01, episodes=50); seed=0-9 is a",

@@ -47,6 +47,11 @@ with initialize_config_dir(config_dir=str(conf), version_base="1.3"):
             if not group.startswith("hydra/"):
                 build.check(cfg)
             done["composed"].append(f"{group}={choice}")
+    for choice, envs in cli.per_env_files(conf).items():  # setting=authors_code: one file per env
+        group = choice.split("=")[0]
+        for env in envs:
+            build.check(compose("config", overrides=[choice, f"env={env}"]))
+            done["composed"].append(f"{group}/{choice.split('=')[1]}={env}")
     for env in cli.config_groups(conf)["env"][0]:
         cfg = compose("config", overrides=[f"env={env}", *tiny, *needs.get(f"env={env}", [])])
         summary = runner.run(cfg, Path("runs") / env)
