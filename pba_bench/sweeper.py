@@ -220,9 +220,12 @@ def shown_overrides(overrides: list[str]) -> str:
 # Why a cluster job was killed, from the error its launcher reports: submitit names the Slurm
 # state and quotes the job's error stream, where slurmstepd says why it killed it (a memory kill
 # by the accounting poller leaves the state FAILED, hence the text patterns); a time limit comes
-# back from the job itself, which submitit warns before the limit and then gives up requeueing.
+# back from the job itself, which submitit warns before the limit and then gives up requeueing
+# (if Slurm ends the job before its result is written, the state is FAILED and only the job's
+# own log line, quoted in the error stream, says it had timed out).
 KILLED = ((r"state: OUT_OF_MEMORY|exceeded memory limit", "it ran out of memory (hydra.launcher.mem_gb)"),
-          (r"state: TIMEOUT|DUE TO TIME LIMIT|timed-out too many times",
+          (r"state: TIMEOUT|DUE TO TIME LIMIT|timed-out too many times|this job is timed-out|"
+           r"timed-out and not checkpointable",
            "it reached its time limit (hydra.launcher.timeout_min)"),
           (r"state: CANCELLED|CANCELLED AT", "it was cancelled (scancel)"),
           (r"state: NODE_FAIL", "its node failed"),
