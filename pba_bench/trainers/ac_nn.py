@@ -65,6 +65,7 @@ SHARED_NETWORKS = (("actor_hidden", lambda a: a.actor_sizes), ("critic_hidden", 
                    ("activation", lambda a: a.activation), ("dtype", lambda a: a.dtype))
 ACTIVATIONS = {"tanh": (nn.Tanh, np.tanh, fused.TANH), "relu": (nn.ReLU, lambda h: np.maximum(h, 0), fused.RELU),
                "elu": (nn.ELU, lambda h: np.where(h > 0, h, np.expm1(np.minimum(h, 0))), fused.ELU)}
+CRITIC_SCALES = {"half_squared": 1.0, "squared": 2.0}  # algo.critic_loss: the factor of -delta grad V
 STANDARDIZE_DRAWS = 10_000  # input_scaling=standardize: uniform draws of the observation box (the notebook's)
 
 
@@ -243,23 +244,30 @@ def _layout(env, env_spec=None):
     return encode, width, action_head(act_space)
 
 
-def run_encoder(base: Callable, env, algo: AcNNConfig, seed: int) -> Callable:
+def standardizer_of(run) -> tuple[np.ndarray, np.ndarray] | None:
+    """A run's ``standardizer`` with ``input_scaling=standardize``; None with ``env``."""
+    return standardizer(registry.spaces(run.env)[0], run.seed) if run.algo.input_scaling == "standardize" else None
+
+
+def run_encoder(base: Callable, fit: tuple[np.ndarray, np.ndarray] | None) -> Callable:
     """What one run's networks see of a batch of raw observations: ``base`` (the env's map,
-    ``input_scaling=env``) or (obs - mean) / std of its ``standardizer``. Only the networks' inputs:
-    potentials, curves and evaluation keep the raw observations."""
-    if algo.input_scaling == "env":
+    ``input_scaling=env``: ``fit`` None) or (obs - mean) / std of its ``standardizer_of``. Only the
+    networks' inputs: potentials, curves and evaluation keep the raw observations."""
+    if fit is None:
         return base
-    mean, std = standardizer(registry.spaces(env)[0], seed)
+    mean, std = fit
     return lambda obs: (np.asarray(obs, np.float64).reshape(len(obs), mean.size) - mean) / std
 
 
-def batch_encoder(base: Callable, runs: list) -> Callable:
-    """``run_encoder`` of every run at once: row i of a batch of observations is run i's."""
-    standardized = np.array([r.algo.input_scaling == "standardize" for r in runs])
+def batch_encoder(base: Callable, fits: list) -> Callable:
+    """``run_encoder`` of every run at once (``fits``: each run's ``standardizer_of``): row i of a
+    batch of observations is run i's."""
+    standardized = np.array([f is not None for f in fits])
     if not standardized.any():
         return base
-    fits = [standardizer(registry.spaces(r.env)[0], r.seed) for r in runs]
-    mean, std = np.stack([f[0] for f in fits]), np.stack([f[1] for f in fits])
+    width = next(f[0].size for f in fits if f is not None)
+    mean = np.stack([np.zeros(width) if f is None else f[0] for f in fits])  # unused rows: base(obs) there
+    std = np.stack([np.ones(width) if f is None else f[1] for f in fits])
 
     def encode(obs: np.ndarray) -> np.ndarray:
         raw = np.asarray(obs, np.float64).reshape(len(obs), mean.shape[1])
@@ -381,7 +389,8 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     algo0 = runs[0].algo
     check_shared_networks([r.algo for r in runs])
     base_encode, obs_width, head = _layout(env, env_spec)
-    encode = batch_encoder(base_encode, runs)
+    fits = [standardizer_of(r) for r in runs]  # fitted once per run, for training and evaluation
+    encode = batch_encoder(base_encode, fits)
     nets = FusedNets([networks(r.seed, r.algo, obs_width, head.width) for r in runs], algo0.dtype, algo0.activation)
     p = nets.p
     params = fused.Params(p, np.zeros_like(p), np.zeros_like(p))
@@ -401,10 +410,10 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
                           np.array([r.algo.lookback_addback for r in runs], dtype=np.bool_),
                           np.array([r.algo.log_prob == "clipped_density" for r in runs], dtype=np.bool_),
                           np.array([r.algo.adam == "tf" for r in runs], dtype=np.bool_),
-                          np.array([2.0 if r.algo.critic_loss == "squared" else 1.0 for r in runs]))
+                          np.array([CRITIC_SCALES[r.algo.critic_loss] for r in runs]))
     # truncation=terminal: a time-limit end is terminal for the TD target (and for phi(s'), a')
     truncation_ends = np.array([r.algo.truncation == "terminal" for r in runs])
-    encoders = [run_encoder(base_encode, env, r.algo, r.seed) for r in runs]
+    encoders = [run_encoder(base_encode, fit) for fit in fits]
     noise = Noise([r.seed for r in runs], head)
     cols = head.n if head.kind == "gaussian" else 1
     acts, acts2 = np.zeros((n, nets.layers, nets.width), p.dtype), np.zeros((n, nets.layers, nets.width), p.dtype)
@@ -510,7 +519,7 @@ def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, Action
     base_encode, obs_width, head = _layout(run.env, run.env_spec)
     nets = FusedNets([networks(run.seed, run.algo, obs_width, head.width)], run.algo.dtype, run.algo.activation)
     nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
-    return nets, run_encoder(base_encode, run.env, run.algo, run.seed), head
+    return nets, run_encoder(base_encode, standardizer_of(run)), head
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
@@ -565,12 +574,13 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
     pot = scheme.potential
     dtype = DTYPES[algo.dtype]
     base_encode, obs_width, head = _layout(env)
-    encode = run_encoder(base_encode, env, algo, seed)
+    encode = run_encoder(base_encode, standardizer(registry.spaces(env)[0], seed) if algo.input_scaling == "standardize"
+                         else None)
     policy, value = networks(seed, algo, obs_width, head.width)
     optimizer = TfAdam if algo.adam == "tf" else torch.optim.Adam
     opt_pi = optimizer(policy.parameters(), lr=algo.lr_actor)
     opt_v = optimizer(value.parameters(), lr=algo.lr_critic)
-    critic_scale = 2.0 if algo.critic_loss == "squared" else 1.0
+    critic_scale = CRITIC_SCALES[algo.critic_loss]
     gym_env = registry.spec(env.name).make(env)
     stats = registry.spec(env.name).episode_stats(1)
     noise = np.random.default_rng([seed, 1])
