@@ -188,7 +188,7 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
     sweep_dir = Path(sweep_config.hydra.sweep.dir)
     sweep_dir.mkdir(parents=True, exist_ok=True)
     OmegaConf.save(sweep_config, sweep_dir / "multirun.yaml")
-    jobs = pack(pending, sweep_dir.resolve() / ".batches")
+    jobs = pack(pending, sweep_dir.resolve() / ".batches", local_workers(sweep_config.hydra.launcher))
     os.environ[SWEEP_SIZE_ENV] = str(len(jobs))
     batch = max_batch_size or max(1, len(jobs))
     returns, failures = [], []
@@ -258,10 +258,22 @@ def ended_without_result(exc: BaseException) -> str:
             "rerun the same command to train what is missing")
 
 
-def pack(pending: list, spec_dir: Path) -> list[list[str]]:
+def local_workers(launcher_cfg: DictConfig) -> int:
+    """How many jobs the launcher runs at once on this machine: the joblib launcher's ``n_jobs``
+    (a negative n meaning all cores + 1 + n, as joblib reads it); 1 for any other launcher (the
+    basic one runs jobs in turn; a cluster's jobs each get their own cores)."""
+    n_jobs = launcher_cfg.get("n_jobs") if "joblib" in str(launcher_cfg.get("_target_", "")).lower() else None
+    if not isinstance(n_jobs, int) or n_jobs == 0:
+        return 1
+    return n_jobs if n_jobs > 0 else max(1, (os.cpu_count() or 1) + 1 + n_jobs)
+
+
+def pack(pending: list, spec_dir: Path, workers: int = 1) -> list[list[str]]:
     """The jobs to launch: each group of compatible training runs (``sweep.batch_key``), in chunks
     of at most ``batch_size``, becomes one job whose spec file lists its runs; a ``batch_size`` of
-    1 or an experiment launches as an ordinary job."""
+    1 or an experiment launches as an ordinary job. A group that would fill fewer chunks than the
+    launcher's ``workers`` is split into that many (still at most ``batch_size`` each): a resumed
+    sweep with a few missing runs, or a ``batch_size`` above the sweep's size, uses every core."""
     groups: dict = {}
     for index, (job, cfg, run_dir) in enumerate(pending, start=1):
         key = sweep.batch_key(cfg) if cfg.batch_size > 1 else None
@@ -277,7 +289,7 @@ def pack(pending: list, spec_dir: Path) -> list[list[str]]:
         # Interleave, so that every chunk gets a mix of schemes and the parallel jobs take about
         # equally long (look-ahead agents cost one more forward pass per step); a run's results
         # do not depend on its batch-mates.
-        n_chunks = -(-len(members) // members[0][2].batch_size)
+        n_chunks = max(-(-len(members) // members[0][2].batch_size), min(workers, len(members)))
         for c in range(n_chunks):
             chunk = members[c::n_chunks]
             spec_dir.mkdir(parents=True, exist_ok=True)

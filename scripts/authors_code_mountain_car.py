@@ -1,14 +1,15 @@
 """The authors' mountain-car notebook as Table 1's second anchor: the printout check, Table 1 under
-``setting=authors_code env=mountain_car``, and the ablation from ``setting=paper_text``.
+``setting=authors_code env=mountain_car``, and the ablation both ways.
 
     python scripts/authors_code_mountain_car.py                 # into outputs/authors_code/mountain_car/
     python scripts/authors_code_mountain_car.py --tables-only   # rebuild the tables from the runs
     python scripts/authors_code_mountain_car.py --check-resume  # each committed sweep resumes as complete
 
-Both sweeps are ordinary ``pba-bench -m`` multiruns (resumable: rerunning trains only what is
+Every sweep is an ordinary ``pba-bench -m`` multirun (resumable: rerunning trains only what is
 missing). The notebook's own printed episodes are ``notebook_printout.csv`` (made by
 ``scripts/notebook_printout.py`` from the notebook). Then ``printout.md``/``.csv`` and
-``table1.md``/``.csv`` and ``ablation.md``/``.csv`` are written, and the MANIFEST.
+``table1.md``/``.csv``, ``ablation.md``/``.csv`` (a: from paper_text, one switch on) and
+``ablation_off.md``/``.csv`` (b: from authors_code, one switch off) are written, and the MANIFEST.
 """
 
 from __future__ import annotations
@@ -36,21 +37,38 @@ SCHEMES = "scheme=none,pbrs,ahead,back"
 PAPER_TEXT = ROOT / "outputs/paper/mountain_car"  # Table 1 under setting=paper_text (30 seeds)
 PAPER = {"none": 10, "pbrs": 20, "ahead": 40, "back": 100}  # the paper's Table 1, % of 10 runs converged
 # Ablation (a): from setting=paper_text, each difference switched on alone (the authors' value), for
-# none, look-ahead and look-back (a switch that cannot act on a scheme is not run for it). The
-# baseline cell is outputs/paper/mountain_car's same seeds. 64-wide networks except the
-# architecture switch, whose 400-wide critic costs 17x an agent-step: 10 seeds there, 20 elsewhere.
+# each scheme it can act on. The baseline cell is outputs/paper/mountain_car's same seeds. 64-wide
+# networks except the architecture switch, whose 400-wide critic costs 13x an agent-step: 10 seeds
+# and no PBRS there, 20 seeds elsewhere.
 SWITCHES = {
     "architecture": (["algo.actor_hidden=[40,40]", "algo.critic_hidden=[400,400]"], "none,ahead,back", "0-9"),
-    "activation": (["algo.activation=elu"], "none,ahead,back", "0-19"),
-    "init": (["algo.init=glorot_zero_bias"], "none,ahead,back", "0-19"),
-    "input_scaling": (["algo.input_scaling=standardize"], "none,ahead,back", "0-19"),
-    "truncation": (["algo.truncation=terminal"], "none,ahead,back", "0-19"),
-    "log_prob": (["algo.log_prob=clipped_density"], "none,ahead,back", "0-19"),
+    "activation": (["algo.activation=elu"], "none,pbrs,ahead,back", "0-19"),
+    "init": (["algo.init=glorot_zero_bias"], "none,pbrs,ahead,back", "0-19"),
+    "input_scaling": (["algo.input_scaling=standardize"], "none,pbrs,ahead,back", "0-19"),
+    "truncation": (["algo.truncation=terminal"], "none,pbrs,ahead,back", "0-19"),
+    "log_prob": (["algo.log_prob=clipped_density"], "none,pbrs,ahead,back", "0-19"),
     "lookback_addback": (["algo.lookback_addback=true"], "back", "0-19"),
-    "adam": (["algo.adam=tf"], "none,ahead,back", "0-19"),
-    "critic_loss": (["algo.critic_loss=squared"], "none,ahead,back", "0-19"),
+    "adam": (["algo.adam=tf"], "none,pbrs,ahead,back", "0-19"),
+    "critic_loss": (["algo.critic_loss=squared"], "none,pbrs,ahead,back", "0-19"),
     "potential": (["scheme.action_potential=pba_bench.paper_potentials:mountain_car_authors_pba"], "ahead,back", "0-19"),
 }
+# Ablation (b): from setting=authors_code, one difference switched back to paper_text's value, 10
+# seeds (table1/'s seeds are the baseline). Every cell but the architecture's runs the 400-wide
+# critic (~3,500 agent-steps/s on 2 cores, a failing run 250 x 999 of them), so (b) holds the
+# switches that (a) found to move something (init, input scaling, the potential; the activation,
+# which moved only look-back's speed, for look-back alone) or that act on look-back's speed (the
+# add-back); truncation, log-prob, Adam and the critic loss, which (a) could not tell from noise on
+# any scheme, are left out, as is PBRS (the same networks as none).
+PAPER_POTENTIAL = "pba_bench.paper_potentials:mountain_car_pba"
+SWITCHES_OFF = {
+    "architecture": (["algo.actor_hidden=null", "algo.critic_hidden=null"], "none,ahead,back"),
+    "init": (["algo.init=torch_default"], "none,ahead,back"),
+    "input_scaling": (["algo.input_scaling=env"], "none,ahead,back"),
+    "potential": ([f"scheme.action_potential={PAPER_POTENTIAL}"], "ahead,back"),
+    "activation": (["algo.activation=tanh"], "back"),
+    "lookback_addback": (["algo.lookback_addback=false"], "back"),
+}
+OFF_SEEDS = TABLE1_SEEDS
 SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"
 WINDOW, MIN_SUCCESSES = 10, 8  # env=mountain_car's convergence rule
 SOLVED_WINDOW, SOLVED_MEAN = 100, 90.0  # gym's: a mean of 100 consecutive episodes >= 90
@@ -155,13 +173,15 @@ def table1(out: Path) -> tuple[str, pd.DataFrame]:
     return "\n".join(lines) + "\n", table
 
 
-def ablation(out: Path) -> tuple[str, pd.DataFrame]:
-    """Each switch's cell against the paper_text runs of the same seeds: converged % (our rule and
-    gym's), its difference with a bootstrap CI and permutation p, and look-back's median episodes."""
-    _, base = ours(PAPER_TEXT)
+def ablation(out: Path, base_folder: Path, cells: dict[str, tuple[str, str]], title: str,
+             baseline: str) -> tuple[str, pd.DataFrame]:
+    """Each switch's cell (``cells``: switch -> (its folder, its seeds)) against ``base_folder``'s
+    runs of the same seeds: converged % (our rule and gym's), its difference with a bootstrap CI
+    and permutation p, and the median episodes to converge."""
+    _, base = ours(base_folder)
     rows = []
-    for switch, (_, schemes, seeds) in SWITCHES.items():
-        _, cell = ours(out / "ablation" / f"paper_text+{switch}")
+    for switch, (folder, seeds) in cells.items():
+        _, cell = ours(out / "ablation" / folder)
         for scheme, c in cell.groupby("scheme.name"):
             b = base[(base["scheme.name"] == scheme) & base.seed.isin(c.seed)]
             d = stats.compare_means(c.converged.astype(float), b.converged.astype(float))
@@ -174,12 +194,12 @@ def ablation(out: Path) -> tuple[str, pd.DataFrame]:
                          "baseline_episodes_to_converge_median": b.episodes_to_converge.median(),
                          "first100": c.first100.mean(), "baseline_first100": b.first100.mean()})
     table = pd.DataFrame(rows)
-    lines = ["# Ablation (a): from the paper's text, one difference of the authors' code switched on", "",
-             "Mountain car, 250 episodes, `setting=paper_text` with one switch (the notebook's value); the baseline "
-             "is `outputs/paper/mountain_car` at the same seeds. Converged: our rule; Δ with a 95 % bootstrap CI "
-             "and a two-sided permutation p. A Δ whose interval holds 0 cannot be told from noise.", "",
-             "| switched | scheme | seeds | converged | Δ converged vs paper_text (95 % CI) | p | solved (gym) | "
-             "median episodes to converge (paper_text's) | first-100 return (paper_text's) |",
+    lines = [f"# {title}", "",
+             f"Mountain car, 250 episodes; the baseline is {baseline} at the same seeds. Converged: our "
+             "rule; Δ with a 95 % bootstrap CI and a two-sided permutation p. A Δ whose interval holds 0 "
+             "cannot be told from noise.", "",
+             "| switched | scheme | seeds | converged | Δ converged (95 % CI) | p | solved (gym) | "
+             "median episodes to converge (baseline's) | first-100 return (baseline's) |",
              "|---|---|---|---|---|---|---|---|---|"]
     for _, r in table.iterrows():
         med = "—" if np.isnan(r.episodes_to_converge_median) else f"{r.episodes_to_converge_median:g}"
@@ -188,6 +208,20 @@ def ablation(out: Path) -> tuple[str, pd.DataFrame]:
         lines.append(f"| {r.switched} | {r.scheme} | {r.seeds} | {r.converged_pct:.0f} % | {r.d_converged_pct:+.0f}{ci} "
                      f"| {r.p_value:.3f} | {r.solved_pct:.0f} % | {med} ({bmed}) | {r.first100:.1f} ({r.baseline_first100:.1f}) |")
     return "\n".join(lines) + "\n", table
+
+
+def ablation_on(out: Path) -> tuple[str, pd.DataFrame]:
+    """Ablation (a): from paper_text, one switch on; baseline outputs/paper/mountain_car."""
+    cells = {k: (f"paper_text+{k}", seeds) for k, (_, _, seeds) in SWITCHES.items()}
+    return ablation(out, PAPER_TEXT, cells, "Ablation (a): from the paper's text, one difference of the authors' "
+                    "code switched on (its notebook value)", "`setting=paper_text` (`outputs/paper/mountain_car`)")
+
+
+def ablation_off(out: Path) -> tuple[str, pd.DataFrame]:
+    """Ablation (b): from authors_code, one switch back to paper_text's value; baseline table1/."""
+    cells = {k: (f"authors_code-{k}", OFF_SEEDS.removeprefix("seed=")) for k in SWITCHES_OFF}
+    return ablation(out, out / "table1", cells, "Ablation (b): from the authors' code, one difference switched "
+                    "back (paper_text's value)", "`setting=authors_code` (`table1/`)")
 
 
 def main() -> None:
@@ -203,10 +237,15 @@ def main() -> None:
         sweep(out / "table1", [*AUTHORS, SCHEMES, TABLE1_SEEDS, "batch_size=20"], args.check_resume)
         for switch, (overrides, schemes, seeds) in SWITCHES.items():
             first, last = map(int, seeds.split("-"))
-            half = -(-len(schemes.split(",")) * (last - first + 1) // 2)  # two jobs: one per core
+            # two jobs, one per core: of the cell's 20 PBRS seeds, added to complete sweeps
+            half = 10 if "pbrs" in schemes else -(-len(schemes.split(",")) * (last - first + 1) // 2)
             sweep(out / "ablation" / f"paper_text+{switch}", ["setting=paper_text", "env=mountain_car", *overrides,
                                                               f"scheme={schemes}", f"seed={seeds}", f"batch_size={half}"],
                   args.check_resume)
+        for switch, (overrides, schemes) in SWITCHES_OFF.items():
+            half = -(-len(schemes.split(",")) * 10 // 2)
+            sweep(out / "ablation" / f"authors_code-{switch}", [*AUTHORS, *overrides, f"scheme={schemes}", OFF_SEEDS,
+                                                                f"batch_size={half}"], args.check_resume)
         if args.check_resume:
             return
     text, per = printout(out)
@@ -215,9 +254,10 @@ def main() -> None:
     text, table = table1(out)
     (out / "table1.md").write_text(text)
     table.to_csv(out / "table1.csv", index=False)
-    text, table = ablation(out)
-    (out / "ablation.md").write_text(text)
-    table.to_csv(out / "ablation.csv", index=False)
+    for name, make in [("ablation", ablation_on), ("ablation_off", ablation_off)]:
+        text, table = make(out)
+        (out / f"{name}.md").write_text(text)
+        table.to_csv(out / f"{name}.csv", index=False)
     if not args.tables_only:
         subprocess.run([sys.executable, "scripts/write_manifest.py", str(out), "--wall-s", str(int(time.time() - tic)),
                         "--command", "python scripts/authors_code_mountain_car.py", "--pack", "ablation", "printout",

@@ -100,6 +100,8 @@ COMMITTED = [
     ("authors_code/mountain_car/printout/back_seed3", 2),
     ("authors_code/mountain_car/table1/ahead_seed1", 2),
     ("authors_code/mountain_car/ablation/paper_text+adam/none_seed4", 2),
+    ("authors_code/mountain_car/ablation/paper_text+init/pbrs_seed3", 2),  # ablation (a)'s PBRS cells
+    ("authors_code/mountain_car/ablation/authors_code-architecture/back_seed2", 2),  # ablation (b)
     # the suite: a whole tabular run (its eval.csv compared too), an ac_nn one's first episodes
     ("suite/frozen_lake_8x8/ac_tabular/algo.lr_actor=0.5,algo.lr_critic=0.01,algo=ac_tabular,env=frozen_lake_8x8,"
      "eval_episodes=100,eval_every=300,scheme=back,seed=3", None),

@@ -142,3 +142,29 @@ def test_every_stored_run_has_the_config_a_solo_run_composes(tmp_path):
     for run_dir in run_dirs:
         overrides = OmegaConf.to_container(OmegaConf.load(run_dir / ".hydra/overrides.yaml"))
         assert (run_dir / "config.yaml").read_text() == build.record_text(compose(overrides)), run_dir.name
+
+
+def test_a_group_smaller_than_the_batch_size_is_split_over_the_parallel_workers(tmp_path):
+    # A resumed sweep whose few missing runs fit one batch, or batch_size=60 over 3 runs, would put
+    # every run on one core; with two workers the group is split in two (each still <= batch_size).
+    from composing import compose
+
+    from pba_bench import sweeper
+
+    runs = [compose(["env=mountain_car", "algo=ac_nn", f"scheme={s}", "seed=0", "batch_size=60"])
+            for s in ("none", "ahead", "back")]
+    pending = [([f"scheme={c.scheme.name}"], c, tmp_path / c.scheme.name) for c in runs]
+
+    def sizes(workers):
+        jobs = sweeper.pack(pending, tmp_path / f"specs{workers}", workers)
+        return sorted(len(json.loads((tmp_path / f"specs{workers}" / f"{i:04d}.json").read_text())["members"])
+                      for i in range(len(jobs)))
+
+    assert sizes(1) == [3]
+    assert sizes(2) == [1, 2]
+    assert sizes(8) == [1, 1, 1]  # never an empty job
+    joblib = OmegaConf.create({"_target_": "hydra_plugins.hydra_joblib_launcher.joblib_launcher.JoblibLauncher",
+                               "n_jobs": -1})
+    assert sweeper.local_workers(joblib) == os.cpu_count()
+    assert sweeper.local_workers(OmegaConf.merge(joblib, {"n_jobs": 3})) == 3
+    assert sweeper.local_workers(OmegaConf.create({"submitit_folder": "x", "timeout_min": 60})) == 1
