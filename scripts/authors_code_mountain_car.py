@@ -237,8 +237,7 @@ def main() -> None:
         sweep(out / "table1", [*AUTHORS, SCHEMES, TABLE1_SEEDS, "batch_size=20"], args.check_resume)
         for switch, (overrides, schemes, seeds) in SWITCHES.items():
             first, last = map(int, seeds.split("-"))
-            # two jobs, one per core: of the cell's 20 PBRS seeds, added to complete sweeps
-            half = 10 if "pbrs" in schemes else -(-len(schemes.split(",")) * (last - first + 1) // 2)
+            half = -(-len(schemes.split(",")) * (last - first + 1) // 2)  # two jobs: one per core
             sweep(out / "ablation" / f"paper_text+{switch}", ["setting=paper_text", "env=mountain_car", *overrides,
                                                               f"scheme={schemes}", f"seed={seeds}", f"batch_size={half}"],
                   args.check_resume)
