@@ -259,10 +259,10 @@ def ended_without_result(exc: BaseException) -> str:
 
 
 def local_workers(launcher_cfg: DictConfig) -> int:
-    """How many jobs the launcher runs at once on this machine: the joblib launcher's ``n_jobs``
-    (a negative n meaning all cores + 1 + n, as joblib reads it); 1 for any other launcher (the
-    basic one runs jobs in turn; a cluster's jobs each get their own cores)."""
-    n_jobs = launcher_cfg.get("n_jobs") if "joblib" in str(launcher_cfg.get("_target_", "")).lower() else None
+    """How many jobs the launcher runs at once on this machine: its ``n_jobs`` (the joblib
+    launcher's; a negative n meaning all cores + 1 + n, as joblib reads it); 1 for a launcher
+    without one (the basic one runs jobs in turn; a cluster's jobs each get their own cores)."""
+    n_jobs = launcher_cfg.get("n_jobs")
     if not isinstance(n_jobs, int) or n_jobs == 0:
         return 1
     return n_jobs if n_jobs > 0 else max(1, (os.cpu_count() or 1) + 1 + n_jobs)

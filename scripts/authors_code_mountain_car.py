@@ -68,7 +68,7 @@ SWITCHES_OFF = {
     "activation": (["algo.activation=tanh"], "back"),
     "lookback_addback": (["algo.lookback_addback=false"], "back"),
 }
-OFF_SEEDS = TABLE1_SEEDS
+OFF_SEEDS = "0-9"  # table1/'s seeds: the baseline
 SUBDIR = "hydra.sweep.subdir=${scheme.name}_seed${seed}"
 WINDOW, MIN_SUCCESSES = 10, 8  # env=mountain_car's convergence rule
 SOLVED_WINDOW, SOLVED_MEAN = 100, 90.0  # gym's: a mean of 100 consecutive episodes >= 90
@@ -219,7 +219,7 @@ def ablation_on(out: Path) -> tuple[str, pd.DataFrame]:
 
 def ablation_off(out: Path) -> tuple[str, pd.DataFrame]:
     """Ablation (b): from authors_code, one switch back to paper_text's value; baseline table1/."""
-    cells = {k: (f"authors_code-{k}", OFF_SEEDS.removeprefix("seed=")) for k in SWITCHES_OFF}
+    cells = {k: (f"authors_code-{k}", OFF_SEEDS) for k in SWITCHES_OFF}
     return ablation(out, out / "table1", cells, "Ablation (b): from the authors' code, one difference switched "
                     "back (paper_text's value)", "`setting=authors_code` (`table1/`)")
 
@@ -233,18 +233,16 @@ def main() -> None:
     out = args.out.resolve()
     tic = time.time()
     if not args.tables_only:
-        sweep(out / "printout", [*AUTHORS, "scheme=back", PRINTOUT_SEEDS, "batch_size=25"], args.check_resume)
-        sweep(out / "table1", [*AUTHORS, SCHEMES, TABLE1_SEEDS, "batch_size=20"], args.check_resume)
+        # Two jobs per sweep, one per core: the sweeper splits each cell (at most 80 runs, so one
+        # or two batches of the default batch_size 40) over the parallel launcher's workers.
+        sweep(out / "printout", [*AUTHORS, "scheme=back", PRINTOUT_SEEDS], args.check_resume)
+        sweep(out / "table1", [*AUTHORS, SCHEMES, TABLE1_SEEDS], args.check_resume)
         for switch, (overrides, schemes, seeds) in SWITCHES.items():
-            first, last = map(int, seeds.split("-"))
-            half = -(-len(schemes.split(",")) * (last - first + 1) // 2)  # two jobs: one per core
             sweep(out / "ablation" / f"paper_text+{switch}", ["setting=paper_text", "env=mountain_car", *overrides,
-                                                              f"scheme={schemes}", f"seed={seeds}", f"batch_size={half}"],
-                  args.check_resume)
+                                                              f"scheme={schemes}", f"seed={seeds}"], args.check_resume)
         for switch, (overrides, schemes) in SWITCHES_OFF.items():
-            half = -(-len(schemes.split(",")) * 10 // 2)
-            sweep(out / "ablation" / f"authors_code-{switch}", [*AUTHORS, *overrides, f"scheme={schemes}", OFF_SEEDS,
-                                                                f"batch_size={half}"], args.check_resume)
+            sweep(out / "ablation" / f"authors_code-{switch}", [*AUTHORS, *overrides, f"scheme={schemes}",
+                                                                f"seed={OFF_SEEDS}"], args.check_resume)
         if args.check_resume:
             return
     text, per = printout(out)

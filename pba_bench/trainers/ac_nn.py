@@ -244,9 +244,9 @@ def _layout(env, env_spec=None):
     return encode, width, action_head(act_space)
 
 
-def standardizer_of(run) -> tuple[np.ndarray, np.ndarray] | None:
-    """A run's ``standardizer`` with ``input_scaling=standardize``; None with ``env``."""
-    return standardizer(registry.spaces(run.env)[0], run.seed) if run.algo.input_scaling == "standardize" else None
+def standardizer_of(env, algo: AcNNConfig, seed: int) -> tuple[np.ndarray, np.ndarray] | None:
+    """A run's ``standardizer`` with ``algo.input_scaling=standardize``; None with ``env``."""
+    return standardizer(registry.spaces(env)[0], seed) if algo.input_scaling == "standardize" else None
 
 
 def run_encoder(base: Callable, fit: tuple[np.ndarray, np.ndarray] | None) -> Callable:
@@ -389,7 +389,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     algo0 = runs[0].algo
     check_shared_networks([r.algo for r in runs])
     base_encode, obs_width, head = _layout(env, env_spec)
-    fits = [standardizer_of(r) for r in runs]  # fitted once per run, for training and evaluation
+    fits = [standardizer_of(r.env, r.algo, r.seed) for r in runs]  # fitted once per run, for training and evaluation
     encode = batch_encoder(base_encode, fits)
     nets = FusedNets([networks(r.seed, r.algo, obs_width, head.width) for r in runs], algo0.dtype, algo0.activation)
     p = nets.p
@@ -519,7 +519,7 @@ def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, Action
     base_encode, obs_width, head = _layout(run.env, run.env_spec)
     nets = FusedNets([networks(run.seed, run.algo, obs_width, head.width)], run.algo.dtype, run.algo.activation)
     nets.p[0] = np.concatenate([result.params["actor"], result.params["critic"]])
-    return nets, run_encoder(base_encode, standardizer_of(run)), head
+    return nets, run_encoder(base_encode, standardizer_of(run.env, run.algo, run.seed)), head
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
@@ -574,8 +574,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed
     pot = scheme.potential
     dtype = DTYPES[algo.dtype]
     base_encode, obs_width, head = _layout(env)
-    encode = run_encoder(base_encode, standardizer(registry.spaces(env)[0], seed) if algo.input_scaling == "standardize"
-                         else None)
+    encode = run_encoder(base_encode, standardizer_of(env, algo, seed))
     policy, value = networks(seed, algo, obs_width, head.width)
     optimizer = TfAdam if algo.adam == "tf" else torch.optim.Adam
     opt_pi = optimizer(policy.parameters(), lr=algo.lr_actor)
