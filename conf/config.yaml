@@ -25,6 +25,8 @@ save_policy: true                  # the final policy beside the record (policy.
 save_every: 0                      # > 0: policy snapshots every this many episodes (snapshots/<episode>/)
 logger: none                       # none | tensorboard: per-episode curve and diagnostics scalars (TensorBoard)
 diagnostics: true                  # diagnostics.csv: per-episode mean |TD error|, value, entropy, |F|, gradient norms
+budget: episodes                   # episodes | zoo (the RL Zoo entry's n_timesteps, with algo.preset=zoo)
+max_env_steps: null                # a step budget (SB3 learners): env steps summed over algo.n_envs, not episodes
 
 hydra:
   callbacks:

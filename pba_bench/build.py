@@ -213,6 +213,19 @@ def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
     return env, scheme, algo
 
 
+def with_presets(cfg, overrides) -> config.Plain:
+    """A composed config with its presets written in (``algo.preset=zoo``, ``budget=zoo``:
+    ``pba_bench.zoo.resolve``), the keys its command line ``overrides`` set kept as given: the
+    config a run is validated with and records. Applied once, where a run's config is composed."""
+    from pba_bench import zoo
+
+    cfg = config.plain(cfg)
+    if not zoo.applies(cfg):
+        return cfg
+    env_spec = registry.spec(cfg.env.name)
+    return zoo.resolve(cfg, overrides, registry.gym_id(env_spec.schema(**cfg.env)))
+
+
 def make_run(cfg) -> Run:
     """The ``Run`` of a config, after ``check``: what trainers take (built once per run)."""
     cfg = config.plain(cfg)
@@ -221,7 +234,8 @@ def make_run(cfg) -> Run:
                seed=int(cfg.seed), episodes=int(cfg.episodes),
                evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes), int(cfg.save_every) if cfg.save_policy else 0,
                                bool(cfg.diagnostics)),
-               task=cfg.task, config=cfg)
+               task=cfg.task, config=cfg,
+               max_env_steps=None if cfg.get("max_env_steps") is None else int(cfg.max_env_steps))
 
 
 def probe(env_spec, potential: potentials.Potential, env) -> None:

@@ -85,12 +85,14 @@ def task(cfg: DictConfig) -> dict | list[dict]:
     # records the job as failed, the other jobs go on, and the sweeper reports it in one line.
     with one_line_errors() if hc.mode == RunMode.RUN else contextlib.nullcontext():
         if cfg.batch_spec:
-            return _run_packed(cfg.batch_spec)
+            return _run_packed(cfg.batch_spec)  # its members' configs were resolved by the sweeper
+        cfg = build.with_presets(cfg, hc.overrides.task)
         run_dir = Path(hc.runtime.output_dir)
         show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
         # disable=None: tqdm shows the bar only on a terminal.
-        with tqdm(total=int(cfg.episodes), unit="ep", disable=None if show_bar else True, leave=False,
-                  file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
+        steps = cfg.get("max_env_steps")  # a step budget's progress is in env steps
+        with tqdm(total=int(cfg.episodes if steps is None else steps), unit="ep" if steps is None else "step",
+                  disable=None if show_bar else True, leave=False, file=sys.stderr, desc=str(cfg.scheme.name)) as bar:
             summary = runner.run(cfg, run_dir, on_progress=lambda n: bar.update(n - bar.n))
     print(f"{_progress_name(cfg)}: {runner.one_line(summary, cfg.env.name)}", flush=True)
     if hc.mode == RunMode.RUN:

@@ -114,10 +114,14 @@ class AcNNConfig:
 
 @dataclass
 class Sb3Config:
-    name: str = "sb3_a2c"  # sb3_a2c | sb3_ppo
+    name: str = "sb3_a2c"  # sb3_a2c | sb3_ppo | sb3_dqn
     gamma: float = 0.99  # SB3's default; also the shaping wrappers' gamma
     policy: str = "MlpPolicy"
     hyperparams: dict[str, Any] = field(default_factory=dict)  # more SB3 constructor arguments
+    # sb3 (SB3's defaults) | zoo (the RL Zoo's entry for the env, written into these keys: pba_bench.zoo)
+    preset: str = "sb3"
+    n_envs: int = 1  # envs stepped together in one DummyVecEnv, each with its own shaping wrapper
+    normalize: Any = False  # VecNormalize: false | true | a mapping of its arguments (norm_obs, norm_reward, ...)
 
 
 @dataclass
@@ -136,6 +140,7 @@ AUTHORS_CODE = {"puddle_jump": "ac_tabular", "mountain_car": "ac_nn"}
 def authors_code_pairs() -> str:
     """The env x algo pairs setting=authors_code is defined for, as an error names them."""
     return " and ".join(f"env={env} algo={algo}" for env, algo in AUTHORS_CODE.items())
+BUDGETS = ("episodes", "zoo")  # budget: `episodes` episodes | the RL Zoo entry's n_timesteps (pba_bench.zoo)
 LOGGERS = ("none", "tensorboard")  # logger=: where per-episode scalars go besides the CSVs
 ACTOR_UPDATES = ("softmax", "taken_action")
 ACTS_ON = ("q", "q_plus_phi")  # scheme.acts_on: DPBA uncorrected | corrected
@@ -176,6 +181,10 @@ class Config:
     save_every: int = 0  # > 0: also a policy snapshot every this many episodes (snapshots/<episode>/)
     logger: str = "none"  # none | tensorboard: every curve and diagnostics column as TensorBoard scalars
     diagnostics: bool = True  # diagnostics.csv: per-episode means of the updates' TD error, value, entropy, |F| ...
+    # Step budgets (learners whose spec has step_budget): train max_env_steps env steps summed over
+    # the envs instead of `episodes` episodes; budget=zoo sets it to the Zoo entry's n_timesteps.
+    budget: str = "episodes"  # episodes | zoo
+    max_env_steps: int | None = None
 
 
 def register_configs() -> None:
@@ -241,6 +250,9 @@ def validate(cfg: DictConfig) -> None:
              "seeding, which Stable-Baselines3 uses, takes 32 bits)")
     require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
     require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
+    require(cfg.budget in BUDGETS, "budget", cfg.budget, f"one of {list(BUDGETS)}")
+    require(cfg.max_env_steps is None or cfg.max_env_steps >= 1, "max_env_steps", cfg.max_env_steps,
+            "an integer >= 1, or null (train `episodes` episodes)")
     require(cfg.eval_every >= 0, "eval_every", cfg.eval_every, "an integer >= 0 (0: no evaluation episodes)")
     require(cfg.eval_episodes >= 1, "eval_episodes", cfg.eval_episodes, "an integer >= 1")
     require(cfg.save_every >= 0, "save_every", cfg.save_every, "an integer >= 0 (0: no snapshots)")

@@ -40,16 +40,17 @@ def early_return(env_return: np.ndarray, n: int) -> float:
     return float(np.asarray(env_return, dtype=float)[:n].mean())
 
 
-def summarize(curve: dict[str, np.ndarray], convergence: dict) -> dict:
+def summarize(curve: dict[str, np.ndarray], convergence: dict, env_steps: int | None = None) -> dict:
     """The deterministic part of ``summary.json``: sizes, early mean return, late success, and the env's
     ``convergence`` fields (``converged``: True, False or None when the env has no rule;
-    ``episodes_to_converge``; the rule's own fields after them)."""
+    ``episodes_to_converge``; the rule's own fields after them). ``env_steps``: the steps trained
+    (default: the curve's; a step budget also counts the unfinished episodes' steps)."""
     env_return = curve["env_return"]
     reached = curve["reached_goal"]
     extra = {k: v for k, v in convergence.items() if k not in ("converged", "episodes_to_converge")}
     return {
         "episodes": int(len(env_return)),
-        "env_steps": int(curve["length"].sum()),
+        "env_steps": int(curve["length"].sum()) if env_steps is None else int(env_steps),
         "mean_return_first_100": early_return(env_return, 100),
         "success_rate_last_50": float(reached[-50:].mean()),
         "mean_return_last_10": float(env_return[-10:].mean()),

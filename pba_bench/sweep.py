@@ -55,15 +55,28 @@ SUMMARY_KEYS = ("status", "episodes", "env_steps", "mean_return_first_100", "suc
                 "converged", "episodes_to_converge")  # what a training run's summary always holds
 
 
+def expected_episodes(summary: dict, cfg: DictConfig) -> int:
+    """The curve rows a finished run of ``cfg`` has: ``episodes``, or under a step budget
+    (``max_env_steps``) the episodes that ended within it, as its summary counts them."""
+    return int(cfg.episodes) if cfg.get("max_env_steps") is None else int(summary["episodes"])
+
+
 def check_summary(summary: dict, cfg: DictConfig) -> None:
     """``DamagedRunError`` unless a training run's summary holds ``SUMMARY_KEYS`` and the
-    config's episode count (experiments' summaries have their own keys)."""
+    config's budget: its episode count, or under ``max_env_steps`` its env steps (experiments'
+    summaries have their own keys)."""
     if cfg.task != "train":
         return
     lacking = [k for k in SUMMARY_KEYS if k not in summary]
     if lacking:
         raise DamagedRunError(f"{files.SUMMARY} lacks {', '.join(lacking)}")
-    if summary["episodes"] != int(cfg.episodes):
+    if cfg.get("max_env_steps") is not None:
+        if summary["env_steps"] != int(cfg.max_env_steps):
+            raise DamagedRunError(f"{files.SUMMARY} says {summary['env_steps']} env steps, the config's "
+                                  f"max_env_steps {cfg.max_env_steps}")
+        if "final_eval_return" not in summary:
+            raise DamagedRunError(f"{files.SUMMARY} lacks final_eval_return (a step-budget run ends with one)")
+    elif summary["episodes"] != int(cfg.episodes):
         raise DamagedRunError(f"{files.SUMMARY} says {summary['episodes']} episodes, the config {cfg.episodes}")
 
 
@@ -72,7 +85,7 @@ def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
     check_summary(summary, cfg)
     if cfg.task != "train" or files.curve_pruned(run_dir):
         return
-    episodes = int(cfg.episodes)
+    episodes = expected_episodes(summary, cfg)
     curve = files.read_curve(run_dir)
     expected = ["episode", *columns_for(cfg.env.name), *summary.get("extra_columns", [])]
     if list(curve.columns) != expected:

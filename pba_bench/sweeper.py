@@ -169,6 +169,7 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
     composed = []
     for job in all_jobs:
         cfg, run_dir = composer.compose(job)
+        cfg = build.with_presets(cfg, job)
         build.check(cfg)
         composed.append((job, cfg, run_dir))
     # A committed study kept as one archive (pba_bench.packed) becomes folders again to resume into.

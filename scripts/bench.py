@@ -121,6 +121,42 @@ def sb3_a2c_steps_per_second(steps: int, shaped: bool = False) -> float | None:
     return steps / (time.perf_counter() - tic)
 
 
+CARTPOLE = GymConfig(id="CartPole-v1", state_potential="pba_bench.suite.cartpole:upright",
+                     action_potential="pba_bench.suite.cartpole:push_under_the_lean")
+
+
+def bench_sb3_vec(quick: bool) -> list[tuple[str, float, str, float]]:
+    """SB3 A2C and PPO with the RL Zoo's CartPole-v1 hyperparameters (``algo.preset=zoo``) at
+    ``n_envs`` = 1, 8, 16 (the rest of the entry unchanged), scheme=back, env steps/s, each against
+    n_envs = 1: what the Zoo comparison's ~20 M env steps cost (issue 29)."""
+    import dataclasses
+
+    from pba_bench import zoo
+    from pba_bench.config import Sb3Config
+    from pba_bench.trainers import sb3
+
+    if not zoo.installed():
+        return []
+    rows = []
+    steps = 4_096 if quick else 32_768
+    for name in ("sb3_a2c", "sb3_ppo"):
+        entry = zoo.preset(name, "CartPole-v1")
+        base = None
+        for n_envs in (1, 8, 16):
+            algo = Sb3Config(name=name, gamma=entry.gamma or 0.99, n_envs=n_envs, hyperparams=dict(entry.hyperparams))
+            run = dataclasses.replace(run_.of(CARTPOLE, "back", algo, 0, 1), max_env_steps=steps)
+            tic = time.perf_counter()
+            sb3.train_run(run)
+            sps = steps / (time.perf_counter() - tic)
+            label = f"CartPole {name} zoo, n_envs={n_envs}"
+            if base is None:
+                base = sps
+                rows.append((label, sps, "-", 1.0))
+            else:
+                rows.append((label, sps, f"{name} n_envs=1", sps / base))
+    return rows
+
+
 REPEATS = 3  # best of: this machine's speed wanders by +-20 % from one second to the next
 
 
@@ -241,7 +277,7 @@ def main() -> None:
     print(f"machine: {platform.machine()} {platform.processor() or ''} python {platform.python_version()} "
           f"numpy {np.__version__}")
     rows = (bench_tabular(args.quick) + bench_neural(args.quick) + bench_authors_width(args.quick)
-            + bench_diagnostics(args.quick))
+            + bench_diagnostics(args.quick) + bench_sb3_vec(args.quick))
     width = max(len(r[0]) for r in rows)
     print(f"{'trainer':<{width}}  {'env steps/s':>12}  ratio vs baseline")
     for name, sps, baseline, ratio in rows:

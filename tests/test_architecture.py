@@ -24,7 +24,8 @@ LAYERS = [
     ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples",
               "pba_bench.suite")),
     ("core", ("pba_bench.config", "pba_bench.potentials", "pba_bench.shaping", "pba_bench.exact",
-              "pba_bench.metrics", "pba_bench.files", "pba_bench.packed", "pba_bench.machine", "pba_bench.errors",
+              "pba_bench.metrics", "pba_bench.files", "pba_bench.packed", "pba_bench.machine", "pba_bench.zoo",
+              "pba_bench.errors",
               "pba_bench")),
 ]
 

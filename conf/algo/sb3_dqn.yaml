@@ -9,4 +9,7 @@ defaults:
 name: sb3_dqn
 gamma: 0.99          # the learner's discount and the shaping wrappers'
 policy: MlpPolicy
+preset: sb3          # sb3 (SB3's defaults) | zoo (the RL Zoo's entry for the env: docs/suite.md); needs .[zoo]
+n_envs: 1            # envs in one DummyVecEnv, each with its own shaping wrapper
+normalize: false     # VecNormalize over them (it sees the shaped reward): true | false | a mapping of its kwargs
 hyperparams: {}      # more DQN arguments, e.g. +algo.hyperparams.learning_starts=1000

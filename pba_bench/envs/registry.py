@@ -46,7 +46,7 @@ def _made(key: str):
     env_spec = ENVS[data["name"]]
     env = env_spec.make(env_spec.schema(**data))
     try:
-        return env.observation_space, env.action_space, env.spec.max_episode_steps
+        return env.observation_space, env.action_space, env.spec.max_episode_steps, env.spec.id
     finally:
         env.close()
 
@@ -59,6 +59,11 @@ def spaces(env_cfg):
 def time_limit(env_cfg) -> int:
     """The env's time limit in steps, as its ``make`` applies it."""
     return int(_made(_key(env_cfg))[2])
+
+
+def gym_id(env_cfg) -> str:
+    """The gymnasium id of the env an env config makes (``env=mountain_car``: MountainCarContinuous-v0)."""
+    return str(_made(_key(env_cfg))[3])
 
 
 def potential_tables(env_cfg, potential, model) -> tuple:

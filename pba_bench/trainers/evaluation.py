@@ -13,6 +13,7 @@ env return over the m episodes, ``length_mean``, ``terminated_share``.
 
 from __future__ import annotations
 
+import math
 from collections.abc import Callable
 from dataclasses import dataclass
 
@@ -97,7 +98,9 @@ class Recorder:
     """One run's evaluation points, in ``COLUMNS`` order (a ``Run``'s plan, budget, seed and env)."""
 
     def __init__(self, run):
-        self.plan, self.total, self.run_seed = run.evaluation, run.episodes, run.seed
+        # A step budget (run.max_env_steps) has no last episode: its final point is ``final``'s.
+        self.plan, self.run_seed = run.evaluation, run.seed
+        self.total = run.episodes if run.max_env_steps is None else math.inf
         self.env, self.env_spec = run.env, run.env_spec
         self.rows: list[tuple] = []
         self.snapshots: dict[int, dict] = {}
@@ -118,9 +121,17 @@ class Recorder:
         if policy is not None and self.plan.snapshots(done, self.total):
             self.snapshots[done] = policy()
 
+    def final(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
+              for_env: Callable = lambda a: a) -> None:
+        """The evaluation point that ends a step-budget run, whatever ``eval_every`` says: the m
+        episodes after ``done`` training episodes (``env_steps`` steps), as the RL Zoo evaluates."""
+        out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
+        self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
+                          float(out["length"].mean()), float(out["terminated"].mean())))
+
     def table(self) -> dict[str, np.ndarray] | None:
         """The recorded points as columns (``episode``, ``env_steps`` int64), or None without evaluation."""
-        if self.plan.every == 0:
+        if self.plan.every == 0 and not self.rows:
             return None
         cols = list(zip(*self.rows)) if self.rows else [[] for _ in COLUMNS]
         return {k: np.asarray(v, dtype=np.int64 if k in ("episode", "env_steps") else np.float64)

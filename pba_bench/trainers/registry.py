@@ -18,7 +18,7 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
-from pba_bench import config
+from pba_bench import config, zoo
 from pba_bench.config import finite, require
 from pba_bench.errors import ConfigError
 
@@ -67,7 +67,8 @@ class AlgoSpec:
       version (a user's module's SHA-256), recorded in the run record and compared on resume;
     - ``prefix_reruns``: a run's first K episodes do not depend on its episode budget, so
       ``pba-bench-rerun --episodes K`` can check them (False: a schedule spans the budget, as DQN's
-      epsilon does).
+      epsilon does);
+    - ``step_budget``: it can train for ``max_env_steps`` env steps instead of ``episodes`` episodes.
     """
 
     name: str
@@ -91,6 +92,7 @@ class AlgoSpec:
     values: str | None = None
     fingerprint: Callable[[Any], str | None] | None = None
     prefix_reruns: bool = True
+    step_budget: bool = False
 
     @property
     def lockstep(self) -> bool:
@@ -171,6 +173,7 @@ def _validate_ac_nn(cfg) -> None:
         load("pba_bench.trainers.ac_nn:check_spaces_for_options")(cfg)
 
 
+NORMALIZE_KEYS = ("norm_obs", "norm_reward", "clip_obs", "clip_reward", "epsilon", "gamma")  # VecNormalize's
 SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO", "sb3_dqn": "DQN"}  # algo name -> stable_baselines3 class
 # SB3 learners that take look-ahead advice by biased action selection: algo name -> their advised class.
 SB3_ADVISED = {"sb3_dqn": "pba_bench.trainers.sb3_advice:AdvisedDQN"}
@@ -185,13 +188,25 @@ def _validate_sb3(cfg) -> None:
     cls = getattr(stable_baselines3, SB3_CLASSES[algo])
     require(cfg.algo.policy in cls.policy_aliases, "algo.policy", cfg.algo.policy,
             f"one of {', '.join(sorted(cls.policy_aliases))}")
+    require(cfg.algo.preset in zoo.PRESETS, "algo.preset", cfg.algo.preset, f"one of {list(zoo.PRESETS)}")
+    require(isinstance(cfg.algo.n_envs, int) and cfg.algo.n_envs >= 1, "algo.n_envs", cfg.algo.n_envs, "an integer >= 1")
+    normalize = cfg.algo.normalize
+    require(isinstance(normalize, bool) or (isinstance(normalize, dict) and set(normalize) <= set(NORMALIZE_KEYS)),
+            "algo.normalize", normalize, f"true, false or a mapping of VecNormalize's {', '.join(NORMALIZE_KEYS)}")
     hyper = config.data(cfg.algo.hyperparams)
-    reserved = sorted({"policy", "env", "gamma", "seed", "device"} & hyper.keys())
+    reserved = sorted({"policy", "env", "gamma", "seed", "device", "n_envs", "normalize", "n_timesteps"} & hyper.keys())
     if reserved:
         require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
-                "policy, gamma, seed and device are set by algo.policy, algo.gamma, seed and the CPU")
+                "policy, gamma, n_envs, normalize, seed and device are set by algo.policy, algo.gamma, algo.n_envs, "
+                "algo.normalize, seed and the CPU; n_timesteps by max_env_steps or budget=zoo")
     require(cfg.scheme.name != "ahead" or int(hyper.get("n_steps", 1)) == 1, "algo.hyperparams.n_steps",
             hyper.get("n_steps"), "1 with scheme=ahead (the look-ahead target is a one-step target)")
+    budget = cfg.get("max_env_steps")
+    require(budget is None or budget % cfg.algo.n_envs == 0, "max_env_steps", budget,
+            f"a multiple of algo.n_envs={cfg.algo.n_envs} (each VecEnv step steps every env)")
+    require(cfg.scheme.name != "ahead" or cfg.algo.n_envs == 1, "algo.n_envs", cfg.algo.n_envs,
+            "1 with scheme=ahead (biased action selection shapes one env's transitions)")
+    zoo.constructor_kwargs(hyper)  # lin_ schedules and policy_kwargs strings, checked before any work
     try:
         inspect.signature(cls).bind(cfg.algo.policy, None, **hyper)
     except TypeError as exc:
@@ -219,7 +234,8 @@ AC_NN_BATCHABLE = ("seed", "scheme.name", "scheme.potential", "scheme.state_pote
                    "algo.truncation", "algo.log_prob", "algo.lookback_addback", "algo.adam", "algo.critic_loss")
 _SB3 = dict(schema=config.Sb3Config, schema_name="sb3_schema", trainer="pba_bench.trainers.sb3:train_run",
             observations=ANY, actions=ANY, schemes=("none", "pbrs", "back"), reproducible_on=ITS_CPU,
-            validate=_validate_sb3, greedy="pba_bench.trainers.sb3:greedy", sampler="pba_bench.trainers.sb3:sampler")
+            validate=_validate_sb3, greedy="pba_bench.trainers.sb3:greedy", sampler="pba_bench.trainers.sb3:sampler",
+            step_budget=True)
 
 _TD_CONTROL = dict(schema=config.TdControlConfig, schema_name="td_control_schema",
                    trainer="pba_bench.trainers.td_control:train_run", observations=FINITE, actions=FINITE,
@@ -291,4 +307,9 @@ def validate(cfg) -> None:
     starters = [n for n, s in ALGOS.items() if "start_up" in s.lookback_starts]
     require(cfg.scheme.lookback_start in algo.lookback_starts, "scheme.lookback_start", cfg.scheme.lookback_start,
             f"zero unless algo={' or '.join(starters)} (start_up is the gridworld's phi(start, up))")
+    budgeted = [n for n, s in ALGOS.items() if s.step_budget]
+    require(cfg.max_env_steps is None or algo.step_budget, "max_env_steps", cfg.max_env_steps,
+            f"null for algo={algo.name} (a step budget is for algo={' or algo='.join(budgeted)})")
+    require(cfg.budget == "episodes" or algo.step_budget, "budget", cfg.budget,
+            f"episodes for algo={algo.name} (budget=zoo is for algo={' or algo='.join(budgeted)})")
     algo.validate(cfg)

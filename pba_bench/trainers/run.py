@@ -37,6 +37,7 @@ class Run:
     evaluation: Plan = field(default_factory=Plan)
     task: str = "train"
     config: dict = field(default_factory=dict, compare=False)
+    max_env_steps: int | None = None  # a step budget (env steps summed over the envs) instead of `episodes`
 
 
 def of(env, scheme: potentials.Scheme | str, algo, seed: int, episodes: int, evaluation: Plan | None = None) -> Run:

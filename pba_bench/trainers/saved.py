@@ -22,7 +22,7 @@ from pba_bench.errors import DamagedRunError
 from pba_bench.trainers.result import RunResult
 
 POLICY = "policy.npz"
-OWN_FILES = ("model.zip",)  # what a learner that saves itself writes (SB3)
+OWN_FILES = ("model.zip", "vecnormalize.npz")  # what a learner that saves itself writes (SB3; its VecNormalize statistics)
 SNAPSHOTS = "snapshots"
 _FIXED_TIME = (1980, 1, 1, 0, 0, 0)
 

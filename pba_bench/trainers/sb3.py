@@ -16,13 +16,16 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pba_bench import potentials
+from pba_bench import potentials, zoo
 from pba_bench.config import Sb3Config
+from pba_bench.trainers import saved
 from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.episodes import Progress, make_recorded_env
 from pba_bench.trainers.registry import SB3_ADVISED, SB3_CLASSES, load
 from pba_bench.trainers.result import RunResult, curve_arrays
+
+NORMALIZATION = "vecnormalize.npz"  # a saved policy's VecNormalize statistics (algo.normalize)
 
 
 def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, episodes: int,
@@ -31,38 +34,85 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress)
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
-    """Train SB3 A2C/PPO/DQN (``algo.name``) until ``run.episodes`` episodes have ended; one curve row each.
+def _vec_env(run, recorders: list):
+    """The VecEnv SB3 trains on: the recorded envs (each shaped by its own wrapper, so autoreset
+    restarts each one's shaping at its own episode boundaries) in a ``DummyVecEnv`` under SB3's
+    ``Monitor``, as SB3 wraps a single env itself and the Zoo's ``make_vec_env`` does; under
+    ``VecNormalize`` when ``algo.normalize`` (which then scales the shaped reward the learner sees,
+    as it would a reward the env itself shaped)."""
+    from stable_baselines3.common.monitor import Monitor
+    from stable_baselines3.common.vec_env import DummyVecEnv, VecNormalize
 
-    ``algo.hyperparams`` go to the SB3 constructor (its defaults otherwise); ``algo.gamma`` is both
-    the learner's discount and the wrappers'. Deterministic for a seed on one machine (CPU).
+    vec = DummyVecEnv([lambda e=Monitor(r): e for r in recorders])
+    normalize = run.algo.normalize
+    if normalize is False:
+        return vec
+    kwargs = {"gamma": run.algo.gamma, **(normalize if isinstance(normalize, dict) else {})}
+    return VecNormalize(vec, **kwargs)
+
+
+def merged_curve(recorders: list) -> tuple[dict[str, list], list[int]]:
+    """The episodes of n envs stepped together, as one curve in the order they ended (ties by env
+    index), and the order as (recorder, episode) positions. Env i's k-th episode ended at the
+    VecEnv step that is the sum of its first k lengths: every env steps once per VecEnv step."""
+    ends = []
+    for i, r in enumerate(recorders):
+        ends.extend((int(t), i, k) for k, t in enumerate(np.cumsum(r.curve["length"], dtype=np.int64)))
+    ends.sort()
+    columns = recorders[0].curve.keys()
+    curve = {c: [recorders[i].curve[c][k] for _, i, k in ends] for c in columns}
+    return curve, [(i, k) for _, i, k in ends]
+
+
+def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """Train SB3 A2C/PPO/DQN (``algo.name``) on ``algo.n_envs`` envs until ``run.episodes`` episodes
+    have ended, or for ``run.max_env_steps`` env steps summed over the envs; one curve row per
+    finished episode, in the order they ended.
+
+    ``algo.hyperparams`` go to the SB3 constructor (its defaults otherwise; ``lin_`` schedules and
+    ``policy_kwargs`` strings as the Zoo writes them: ``zoo.constructor_kwargs``); ``algo.gamma`` is
+    both the learner's discount and the wrappers'. Deterministic for a seed on one machine (CPU).
     ``evaluation``: after each due episode, ``model.predict(obs, deterministic=True)`` on the
-    evaluation envs (unshaped; the model as it is then, between its own updates).
+    evaluation envs (unshaped; the model as it is then, between its own updates). Under a step
+    budget a final evaluation always runs after training (``eval_episodes`` deterministic episodes
+    on separate unshaped envs, VecNormalize's observation statistics frozen), as the Zoo evaluates.
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
 
-    env, algo, seed, episodes = run.env, run.algo, run.seed, run.episodes
-    recorder = make_recorded_env(env, run.env_spec, run.scheme, algo.gamma)
-    progress = Progress(episodes, on_progress)
+    env, algo, seed, episodes, budget = run.env, run.algo, run.seed, run.episodes, run.max_env_steps
+    recorders = [make_recorded_env(env, run.env_spec, run.scheme, algo.gamma) for _ in range(algo.n_envs)]
+    vec = _vec_env(run, recorders)
+    normalized = vec if algo.normalize is not False else None
+    progress = Progress(episodes if budget is None else budget, on_progress)
     recorder_eval = evaluation_.Recorder(run)
+
+    def finished() -> int:
+        return sum(r.episodes for r in recorders)
+
+    def act(model):
+        if normalized is None:
+            return lambda obs: model.predict(obs, deterministic=True)[0]
+        return lambda obs: model.predict(normalized.normalize_obs(obs), deterministic=True)[0]  # reads, never updates
 
     exploration: list[float] = []  # DQN's epsilon when each episode ended (its schedule's value)
 
-    class StopAfterEpisodes(BaseCallback):
+    class StopAtBudget(BaseCallback):
         def __init__(self):
             super().__init__()
             self.evaluated = 0
 
         def _on_step(self) -> bool:
-            done = recorder.episodes
+            done = finished()
             if hasattr(self.model, "exploration_rate"):
                 exploration.extend([float(self.model.exploration_rate)] * (done - len(exploration)))
             if done > self.evaluated and recorder_eval.due(done):
                 self.evaluated = done
-                recorder_eval.record(done, int(sum(recorder.curve["length"])),
-                                     lambda obs: self.model.predict(obs, deterministic=True)[0],
-                                     policy=lambda: model_files(self.model))
+                recorder_eval.record(done, int(self.num_timesteps), act(self.model),
+                                     policy=lambda: model_files(self.model, normalized))
+            if budget is not None:
+                progress.update(min(self.num_timesteps, budget))
+                return self.num_timesteps < budget
             progress.update(done)
             return done < episodes
 
@@ -71,26 +121,52 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
-        model = cls(algo.policy, recorder, gamma=algo.gamma, seed=seed, device="cpu", **advice,
-                    **dict(algo.hyperparams))
-        model.learn(total_timesteps=episodes * recorder.spec.max_episode_steps + 1, callback=StopAfterEpisodes())
+        model = cls(algo.policy, vec, gamma=algo.gamma, seed=seed, device="cpu", **advice,
+                    **zoo.constructor_kwargs(dict(algo.hyperparams)))
+        total = budget if budget is not None else episodes * recorders[0].spec.max_episode_steps * algo.n_envs + 1
+        model.learn(total_timesteps=total, callback=StopAtBudget())
+        if budget is not None:
+            recorder_eval.final(finished(), int(model.num_timesteps), act(model))
     finally:
         torch.set_num_threads(threads)
-    curve = curve_arrays(recorder.curve)
-    diagnostics = {"shaping_abs": np.array(recorder.shaping_abs[:episodes])}
+    curve_lists, order = merged_curve(recorders)
+    kept = len(order) if budget is not None else episodes
+    curve = curve_arrays({c: v[:kept] for c, v in curve_lists.items()})
+    diagnostics = {"shaping_abs": np.array([recorders[i].shaping_abs[k] for i, k in order[:kept]])}
     if exploration:
-        diagnostics["exploration"] = np.array(exploration[:episodes])
+        diagnostics["exploration"] = np.array(exploration[:kept])
     if not run.evaluation.diagnostics:
         diagnostics = None
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), evaluation=recorder_eval.table(),
-                     diagnostics=diagnostics, saved=model_files(model), snapshots=recorder_eval.snapshots)
+    env_steps = int(model.num_timesteps) if budget is not None else int(curve["length"].sum())
+    return RunResult(curve=curve, env_steps=env_steps, evaluation=recorder_eval.table(),
+                     diagnostics=diagnostics, saved=model_files(model, normalized), snapshots=recorder_eval.snapshots)
 
 
-def model_files(model) -> dict[str, bytes]:
-    """A model's saved policy: SB3's own ``model.zip`` (``model.save``), as bytes."""
+def model_files(model, normalized=None) -> dict[str, bytes]:
+    """A model's saved policy: SB3's own ``model.zip`` (``model.save``), as bytes, and under
+    ``algo.normalize`` VecNormalize's observation statistics (``vecnormalize.npz``: what the
+    policy's inputs are scaled by)."""
     buf = io.BytesIO()
     model.save(buf)
-    return {"model.zip": buf.getvalue()}
+    out = {"model.zip": buf.getvalue()}
+    if normalized is not None:
+        rms = normalized.obs_rms
+        out[NORMALIZATION] = saved.npz_bytes({"mean": rms.mean, "var": rms.var, "norm_obs": normalized.norm_obs,
+                                              "clip_obs": normalized.clip_obs, "epsilon": normalized.epsilon})
+    return out
+
+
+def observation_scaler(files_: dict[str, bytes]) -> Callable[[np.ndarray], np.ndarray]:
+    """What a saved policy's observations go through: VecNormalize's frozen statistics (its
+    ``normalize_obs``: clip((obs - mean) / sqrt(var + epsilon), -clip_obs, clip_obs)), or the identity."""
+    if NORMALIZATION not in files_:
+        return lambda obs: obs
+    with np.load(io.BytesIO(files_[NORMALIZATION])) as z:
+        stats = {k: z[k] for k in z.files}
+    if not bool(stats["norm_obs"]):
+        return lambda obs: obs
+    mean, scale, clip = stats["mean"], np.sqrt(stats["var"] + stats["epsilon"]), float(stats["clip_obs"])
+    return lambda obs: np.clip((obs - mean) / scale, -clip, clip).astype(np.float32)
 
 
 def model_class(run) -> type:
@@ -114,8 +190,8 @@ def load_model(run, result):
 def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a saved model (``model.predict(obs, deterministic=True)``) and
     the identity for the env's actions."""
-    model = load_model(run, result)
-    return (lambda obs: model.predict(obs, deterministic=True)[0]), (lambda a: a)
+    model, scale = load_model(run, result), observation_scaler(result.saved)
+    return (lambda obs: model.predict(scale(obs), deterministic=True)[0]), (lambda a: a)
 
 
 def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
@@ -123,6 +199,6 @@ def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable,
     generator, seeded here from ``rng``)."""
     import torch
 
-    model = load_model(run, result)
+    model, scale = load_model(run, result), observation_scaler(result.saved)
     torch.manual_seed(int(rng.integers(2**31)))
-    return (lambda obs: model.predict(obs, deterministic=False)[0]), (lambda a: a)
+    return (lambda obs: model.predict(scale(obs), deterministic=False)[0]), (lambda a: a)
