@@ -167,7 +167,8 @@ def one_line(summary: dict, env_name: str | None = None) -> str:
     ended = "success" if env_name is None or registry.spec(env_name).termination_is_success else "terminated"
     converged = ("at episode " + str(conv) if conv else "no") if summary["converged"] is not None else "n/a (no threshold)"
     status = "" if summary["status"] == "ok" else f"[{summary['status'].upper()}] "
+    final = summary.get("final_eval_return")
     return status + (f"return(first 100)={summary['mean_return_first_100']:.2f}  "
             f"{ended}(last 50)={summary['success_rate_last_50']:.0%}  "
-            f"converged={converged}  "
+            f"converged={converged}  " + ("" if final is None else f"final eval={final:.2f}  ") +
             f"{summary['env_steps']} steps in {summary['timing']['wall_s']:.2f}s")

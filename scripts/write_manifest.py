@@ -27,7 +27,7 @@ from pba_bench.trainers import saved
 from pba_bench.machine import cpu_model
 
 PACKAGES = ("pba-bench", "numpy", "torch", "gymnasium", "hydra-core", "omegaconf", "numba", "scipy",
-            "pandas", "matplotlib", "stable-baselines3")
+            "pandas", "matplotlib", "stable-baselines3", "rl_zoo3")
 
 
 def own(out: Path, pattern: str) -> list[Path]:
