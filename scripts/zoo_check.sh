@@ -10,8 +10,12 @@ set -euo pipefail
 cd "$(dirname "$0")/.."
 OUT=${OUT:-outputs/zoo_check}
 start=$(date +%s)
-pba-bench -m hydra/launcher=parallel env=cartpole,acrobot,mountain_car_v0,mountain_car algo=sb3_ppo,sb3_a2c \
-  algo.preset=zoo budget=zoo scheme=none seed=0-4 eval_episodes=20 hydra.sweep.dir=$OUT
-python -m pba_bench.report.zoo $OUT --out $OUT/table
+# One sweep per learner: algo.preset exists only in the SB3 learners' schema, and Hydra composes a
+# sweep's own config before it picks a swept algo.
+for algo in sb3_ppo sb3_a2c; do
+  pba-bench -m hydra/launcher=parallel env=cartpole,acrobot,mountain_car_v0,mountain_car algo=$algo \
+    algo.preset=zoo budget=zoo scheme=none seed=0-4 eval_episodes=20 hydra.sweep.dir=$OUT/$algo
+done
+python -m pba_bench.report.zoo $OUT/sb3_ppo $OUT/sb3_a2c --out $OUT/table
 python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/zoo_check.sh"
 echo "done in $(( $(date +%s) - start ))s: $OUT/MANIFEST"
