@@ -21,6 +21,7 @@ resume: true                       # -m skips complete runs; false retrains ever
 batch_size: 40                     # -m packs up to this many compatible runs into one job (1: no packing)
 eval_every: 0                      # > 0: evaluation episodes (greedy / mean action) every this many episodes, eval.csv
 eval_episodes: 10                  # episodes per evaluation point
+eval_every_steps: 0                # > 0 (SB3 learners): an evaluation point every this many env steps too
 save_policy: true                  # the final policy beside the record (policy.npz / model.zip), for pba-bench-eval
 save_every: 0                      # > 0: policy snapshots every this many episodes (snapshots/<episode>/)
 logger: none                       # none | tensorboard: per-episode curve and diagnostics scalars (TensorBoard)

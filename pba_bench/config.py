@@ -176,6 +176,7 @@ class Config:
     setting: str = "paper_text"  # set by conf/setting/*: paper_text | authors_code (recorded, for reports)
     eval_every: int = 0  # evaluation episodes after every this many training episodes and the last (0: none)
     eval_episodes: int = 10  # episodes per evaluation point, greedy / mean action (eval.csv)
+    eval_every_steps: int = 0  # step-budget learners: an evaluation point every this many env steps too (0: none)
     # What a run leaves beside its record (never part of its identity: sweep.NON_RESULT_KEYS).
     save_policy: bool = True  # the final policy (policy.npz, or SB3's model.zip) for pba-bench-eval
     save_every: int = 0  # > 0: also a policy snapshot every this many episodes (snapshots/<episode>/)
@@ -254,6 +255,8 @@ def validate(cfg: DictConfig) -> None:
     require(cfg.max_env_steps is None or cfg.max_env_steps >= 1, "max_env_steps", cfg.max_env_steps,
             "an integer >= 1, or null (train `episodes` episodes)")
     require(cfg.eval_every >= 0, "eval_every", cfg.eval_every, "an integer >= 0 (0: no evaluation episodes)")
+    require(cfg.get("eval_every_steps", 0) >= 0, "eval_every_steps", cfg.get("eval_every_steps"),
+            "an integer >= 0 (0: no evaluation points by env steps)")
     require(cfg.eval_episodes >= 1, "eval_episodes", cfg.eval_episodes, "an integer >= 1")
     require(cfg.save_every >= 0, "save_every", cfg.save_every, "an integer >= 0 (0: no snapshots)")
     require(cfg.save_every == 0 or cfg.save_policy, "save_every", cfg.save_every, "0 with save_policy=false")

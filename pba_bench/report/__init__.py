@@ -16,11 +16,13 @@ from pba_bench.report.collect import collect, group_keys
 
 __all__ = ["NoRunsError", "report"]
 
-TITLE_KEYS = ("env.id", "algo.name", "env.p_jump", "env.alias", "env.action_cost", "episodes")
+TITLE_KEYS = ("env.id", "algo.name", "env.p_jump", "env.alias", "env.action_cost", "episodes", "max_env_steps")
 
 
 def _title(env: str, runs: pd.DataFrame, keys: list[str]) -> str:
-    fixed = [f"{k}={runs[k].iloc[0]}" for k in TITLE_KEYS if k in runs and k not in keys and runs[k].notna().all()]
+    # a step budget's runs end different numbers of episodes: its title gives the budget instead
+    shown = [k for k in TITLE_KEYS if not (k == "episodes" and "max_env_steps" in runs and runs["max_env_steps"].notna().any())]
+    fixed = [f"{k}={runs[k].iloc[0]}" for k in shown if k in runs and k not in keys and runs[k].notna().all()]
     return f"{env}: " + ", ".join(fixed) + f" ({len(runs)} runs)"
 
 

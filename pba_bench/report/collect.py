@@ -34,7 +34,10 @@ def group_keys(runs: pd.DataFrame) -> list[str]:
     A key that the keys before it already determine is left out (``scheme.potential`` follows
     from ``scheme.name`` unless someone swept two potentials for one scheme).
     """
-    config_cols = [c for c in runs.columns if c.split(".")[0] in {"env", "scheme", "algo"} or c in ("episodes", "max_env_steps")]
+    # Under a step budget a run's episode count is a result (how many ended), not part of its config.
+    budgeted = "max_env_steps" in runs and runs["max_env_steps"].notna().any()
+    config_cols = [c for c in runs.columns if c.split(".")[0] in {"env", "scheme", "algo"} or c == "max_env_steps"
+                   or (c == "episodes" and not budgeted)]
     text = runs[config_cols].astype(str)
     keys: list[str] = []
     for c in config_cols:

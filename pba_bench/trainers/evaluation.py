@@ -30,12 +30,19 @@ class Plan:
     """``every``: training episodes between evaluation points (0: no evaluation); ``episodes``: m per
     point; ``snapshot_every``: training episodes between saved policy snapshots (0: none; the
     final policy is saved anyway); ``diagnostics``: the loops record their per-episode
-    diagnostics (``pba_bench.trainers.diagnostics``)."""
+    diagnostics (``pba_bench.trainers.diagnostics``); ``every_steps``: training env steps between
+    evaluation points too (learners with a step budget; 0: none)."""
 
     every: int = 0
     episodes: int = 10
     snapshot_every: int = 0
     diagnostics: bool = True
+    every_steps: int = 0
+
+    def steps_due(self, before: int, after: int) -> bool:
+        """Whether a multiple of ``every_steps`` lies in (before, after]: an evaluation point falls
+        after the training step that took the env steps from ``before`` to ``after``."""
+        return self.every_steps > 0 and after // self.every_steps > before // self.every_steps
 
     def evaluates(self, done: int, total: int) -> bool:
         """Whether an evaluation point falls after ``done`` of ``total`` training episodes: every
@@ -115,19 +122,23 @@ class Recorder:
         evaluation point, and a snapshot of ``policy()`` (the learner's saved-policy content, taken
         as it is now; ``pba_bench.trainers.saved``)."""
         if self.plan.evaluates(done, self.total):
-            out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
-            self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
-                              float(out["length"].mean()), float(out["terminated"].mean())))
+            self.point(done, env_steps, act, for_env)
         if policy is not None and self.plan.snapshots(done, self.total):
             self.snapshots[done] = policy()
+
+    def point(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
+              for_env: Callable = lambda a: a) -> None:
+        """An evaluation point now, after ``done`` episodes and ``env_steps`` steps (one due by env
+        steps, ``plan.steps_due``)."""
+        out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
+        self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
+                          float(out["length"].mean()), float(out["terminated"].mean())))
 
     def final(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
               for_env: Callable = lambda a: a) -> None:
         """The evaluation point that ends a step-budget run, whatever ``eval_every`` says: the m
         episodes after ``done`` training episodes (``env_steps`` steps), as the RL Zoo evaluates."""
-        out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
-        self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
-                          float(out["length"].mean()), float(out["terminated"].mean())))
+        self.point(done, env_steps, act, for_env)
 
     def table(self) -> dict[str, np.ndarray] | None:
         """The recorded points as columns (``episode``, ``env_steps`` int64), or None without evaluation."""

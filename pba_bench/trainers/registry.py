@@ -310,6 +310,9 @@ def validate(cfg) -> None:
     budgeted = [n for n, s in ALGOS.items() if s.step_budget]
     require(cfg.max_env_steps is None or algo.step_budget, "max_env_steps", cfg.max_env_steps,
             f"null for algo={algo.name} (a step budget is for algo={' or algo='.join(budgeted)})")
+    require(cfg.get("eval_every_steps", 0) == 0 or algo.step_budget, "eval_every_steps", cfg.get("eval_every_steps"),
+            f"0 for algo={algo.name} (evaluation points by env steps are for algo={' or algo='.join(budgeted)}; "
+            "eval_every counts episodes)")
     require(cfg.budget == "episodes" or algo.step_budget, "budget", cfg.budget,
             f"episodes for algo={algo.name} (budget=zoo is for algo={' or algo='.join(budgeted)})")
     algo.validate(cfg)

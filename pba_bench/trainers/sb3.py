@@ -110,6 +110,9 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
                 self.evaluated = done
                 recorder_eval.record(done, int(self.num_timesteps), act(self.model),
                                      policy=lambda: model_files(self.model, normalized))
+            if run.evaluation.steps_due(self.num_timesteps - vec.num_envs, self.num_timesteps) and \
+                    (budget is None or self.num_timesteps < budget):  # the budget's last step: the final point
+                recorder_eval.point(done, int(self.num_timesteps), act(self.model))
             if budget is not None:
                 progress.update(min(self.num_timesteps, budget))
                 return self.num_timesteps < budget
