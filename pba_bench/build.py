@@ -233,8 +233,7 @@ def make_run(cfg) -> Run:
     return Run(env=env, env_spec=registry.spec(env.name), scheme=scheme, algo=algo, algo_spec=algos.spec(algo.name),
                seed=int(cfg.seed), episodes=int(cfg.episodes),
                evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes), int(cfg.save_every) if cfg.save_policy else 0,
-                               every_steps=int(cfg.get("eval_every_steps", 0)),
-                               bool(cfg.diagnostics)),
+                               bool(cfg.diagnostics), every_steps=int(cfg.get("eval_every_steps", 0))),
                task=cfg.task, config=cfg,
                max_env_steps=None if cfg.get("max_env_steps") is None else int(cfg.max_env_steps))
 
