@@ -7,7 +7,10 @@
 #   3. Q-learning and SARSA (rate from scheme=none) x the six schemes x 10 seeds on FrozenLake 8x8;
 #   4. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three, and DQN
 #      x none, pbrs, ahead, back;
-#   5. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the MANIFEST.
+#   5. Stable-Baselines3 A2C and PPO tuned (the RL Zoo's hyperparameters, step budgets) x none, pbrs, back
+#      x 5 seeds on the three and the paper's mountain car;
+#   6. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the aggregate across
+#      tasks (python -m pba_bench.report.aggregate), the MANIFEST.
 # Budgets are each task's env.default_episodes (conf/env/<task>.yaml); evaluation episodes (greedy
 # / mean action) every $every episodes below and after the last. Resumes if interrupted. Both cores.
 # Never edit this file while it runs: bash reads it as it goes.
@@ -69,6 +72,20 @@ for spec in $NEURAL; do
     eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3_dqn
 done
 
-python -m pba_bench.report.suite table $OUT/mountain_car_v0 $OUT/acrobot $OUT/cartpole $OUT/frozen_lake_8x8 --out $OUT
+# Stable-Baselines3 tuned: the RL Zoo's hyperparameters (algo.preset=zoo) x none, pbrs, back x 5 seeds, each
+# ending with 20 deterministic evaluation episodes; the paper's mountain car (MountainCarContinuous-v0) joins
+# as a fifth task. Step budgets: the Zoo's n_timesteps, except PPO on Acrobot and MountainCar-v0 and A2C on
+# MountainCar-v0, cut from 1e6 to 2.5e5 to keep the suite within 2 hours (docs/suite.md#the-tuned-rows).
+TUNED="cartpole:sb3_ppo:100000 cartpole:sb3_a2c:500000 acrobot:sb3_ppo:250000 acrobot:sb3_a2c:500000
+       mountain_car_v0:sb3_ppo:250000 mountain_car_v0:sb3_a2c:250000 mountain_car:sb3_ppo:20000 mountain_car:sb3_a2c:100000"
+for spec in $TUNED; do
+  IFS=: read -r task algo steps <<< "$spec"
+  pba-bench -m $L env=$task algo=$algo algo.preset=zoo max_env_steps=$steps scheme=none,pbrs,back seed=0-4 \
+    eval_episodes=20 hydra.sweep.dir=$OUT/$task/${algo}_zoo
+done
+
+TASKS="$OUT/mountain_car_v0 $OUT/acrobot $OUT/cartpole $OUT/frozen_lake_8x8 $OUT/mountain_car"
+python -m pba_bench.report.suite table $TASKS --out $OUT
+python -m pba_bench.report.aggregate $TASKS --out $OUT  # IQM, P(scheme > none), performance profiles
 python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/suite.sh"
 echo "done in $(( $(date +%s) - start ))s"

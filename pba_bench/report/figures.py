@@ -1,4 +1,5 @@
-"""Figures (matplotlib, Agg): learning curves with bootstrap bands, and return vs a swept key."""
+"""Figures (matplotlib, Agg): learning curves with bootstrap bands, return vs a swept key, and
+performance profiles across tasks."""
 
 from __future__ import annotations
 
@@ -131,6 +132,23 @@ def plot_sweep(points: pd.DataFrame, x_key: str, title: str, path: Path) -> None
     ax.set_ylabel("mean return, first 100 episodes (95 % CI)")
     ax.set_title(title, fontsize=9)
     ax.legend(fontsize=7)
+    ax.grid(alpha=0.3)
+    fig.tight_layout()
+    fig.savefig(path, dpi=110)
+    plt.close(fig)
+
+
+def plot_profiles(taus: np.ndarray, lines: dict[str, tuple], colors: dict[str, str], title: str, path: Path) -> None:
+    """A performance profile: per scheme (``lines``: scheme -> (share above τ, band low, band high)),
+    the share of run × task normalised scores above each τ, with its band."""
+    fig, ax = plt.subplots(figsize=(6.5, 4.2))
+    for scheme, (share, low, high) in lines.items():
+        ax.plot(taus, share, color=colors[scheme], label=scheme, lw=1.4)
+        ax.fill_between(taus, low, high, color=colors[scheme], alpha=0.2, lw=0)
+    ax.set_xlabel("normalised final score τ (0: random policy, 1: threshold)")
+    ax.set_ylabel("fraction of runs with score > τ")
+    ax.set_title(title, fontsize=9)
+    ax.legend(fontsize=8)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)

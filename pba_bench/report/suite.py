@@ -1,8 +1,9 @@
 """The suite's one table, its figures and its learning-rate choice (``scripts/suite.sh``).
 
-``python -m pba_bench.report.suite table DIR... --out OUT``: one row per (env id, algo, scheme) over
+``python -m pba_bench.report.suite table DIR... --out OUT``: one row per (env id, learner, scheme) over
 every complete run under the folders: runs; converged % with a Wilson 95 % CI (the env's rule);
-median env steps to the threshold (a run that never reached it counts as more than its budget);
+median env steps to the threshold with a bootstrap 95 % CI (a run that never reached it counts as
+more than its budget; env steps summed over a VecEnv's envs, ``training_env_steps``);
 mean env return over the first quarter of training episodes with a bootstrap 95 % CI; the final
 evaluation's mean return (``eval.csv``'s last point) with a bootstrap CI; and each scheme's
 two-sided permutation-test p-value against ``none`` (same env and algo) on the first-quarter
@@ -25,11 +26,13 @@ import pandas as pd
 from scipy import stats as sps
 
 from pba_bench import files, metrics
+from pba_bench.envs import registry
 from pba_bench.report import figures, stats, tables
 from pba_bench.report.collect import Collection, collect
 from pba_bench.trainers import registry as algos
+from pba_bench.trainers.result import TRAINING_STEPS
 
-ROW_KEYS = ("env.id", "algo.name", "scheme.name")
+ROW_KEYS = ("env_id", "learner", "scheme.name")
 SCHEME_ORDER = ("none", "pbrs", "ahead", "back", "dpba", "pies")
 FIRST_PART = 0.25  # share of the training episodes whose mean return measures early learning
 
@@ -40,10 +43,15 @@ def first_part_return(curve: pd.DataFrame) -> float:
 
 
 def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge) -> float:
-    """Env steps taken by the end of episode ``episodes_to_converge`` (inf if it never converged)."""
+    """Env steps taken by the end of episode ``episodes_to_converge`` (inf if it never converged):
+    the curve's ``training_env_steps`` where envs stepped together (every env's steps by then),
+    else the episodes' lengths summed."""
     if episodes_to_converge is None or not np.isfinite(float(episodes_to_converge)):
         return np.inf
-    return float(curve["length"].to_numpy(np.int64)[:int(episodes_to_converge)].sum())
+    k = int(episodes_to_converge)
+    if TRAINING_STEPS in curve:
+        return float(curve[TRAINING_STEPS].to_numpy(np.int64)[k - 1])
+    return float(curve["length"].to_numpy(np.int64)[:k].sum())
 
 
 def per_run(col: Collection) -> pd.DataFrame:
@@ -54,12 +62,44 @@ def per_run(col: Collection) -> pd.DataFrame:
                                      for r, e in zip(runs["run"], runs["episodes_to_converge"])]
     if "final_eval_return" not in runs:
         runs["final_eval_return"] = np.nan
+    runs["env_id"] = [env_id(r) for _, r in runs.iterrows()]
+    preset = runs["algo.preset"] if "algo.preset" in runs else pd.Series("sb3", index=runs.index)
+    runs["learner"] = [f"{a} (zoo)" if p == "zoo" else a for a, p in zip(runs["algo.name"], preset)]
     return runs
+
+
+def env_id(run: pd.Series) -> str:
+    """The gymnasium id of a run's env: ``env.id`` for ``env=gym``, else the id its spec makes
+    (``env=mountain_car``: MountainCarContinuous-v0)."""
+    if "env.id" in run and isinstance(run["env.id"], str):
+        return run["env.id"]
+    return registry.gym_id(env_config(run))
+
+
+def env_config(run: pd.Series):
+    """A run's env config object, from its row of flattened ``env.*`` keys."""
+    env = {k.split(".", 1)[1]: v for k, v in run.items() if k.startswith("env.") and not _missing(v)}
+    spec = registry.spec(env["name"])
+    fields = spec.schema.__dataclass_fields__
+    return spec.schema(**{k: _plain(v, str(fields[k].type)) for k, v in env.items() if k in fields})
+
+
+def _plain(value, annotation: str):
+    """A value of a DataFrame row back to its schema field's type: numpy scalars as Python's, and
+    an int field's float (a column with gaps is float) as an int."""
+    value = value.item() if isinstance(value, np.generic) else value
+    if isinstance(value, float) and value.is_integer() and "int" in annotation and "float" not in annotation:
+        return int(value)
+    return value
+
+
+def _missing(value) -> bool:
+    return value is None or (isinstance(value, float) and np.isnan(value))
 
 
 def _order(runs: pd.DataFrame) -> pd.DataFrame:
     rank = {s: i for i, s in enumerate(SCHEME_ORDER)}
-    return runs.assign(_rank=runs["scheme.name"].map(rank)).sort_values(["env.id", "algo.name", "_rank"])
+    return runs.assign(_rank=runs["scheme.name"].map(rank)).sort_values(["env_id", "learner", "_rank"])
 
 
 def _budget(g: pd.DataFrame, _: pd.DataFrame) -> dict:
@@ -67,15 +107,17 @@ def _budget(g: pd.DataFrame, _: pd.DataFrame) -> dict:
 
 
 def _threshold(g: pd.DataFrame, _: pd.DataFrame) -> dict:
+    steps = g["env_steps_to_converge"].to_numpy(float)
+    low, high = stats.bootstrap_median_ci(steps)
     return {"threshold": float(g["converge_threshold"].iloc[0]) if "converge_threshold" in g else np.nan,
-            "env_steps_to_threshold_median": float(np.percentile(g["env_steps_to_converge"].to_numpy(float), 50,
-                                                                 method="lower"))}
+            "env_steps_to_threshold_median": float(np.percentile(steps, 50, method="lower")),
+            "env_steps_to_threshold_ci_low": low, "env_steps_to_threshold_ci_high": high}
 
 
 def _p_vs_none(g: pd.DataFrame, runs: pd.DataFrame) -> dict:
     """Two-sided permutation p of the first-quarter return against ``none`` of the same env and algo."""
     env_id, algo, scheme = (g[k].iloc[0] for k in ROW_KEYS)
-    base = runs[(runs["env.id"] == env_id) & (runs["algo.name"] == algo) & (runs["scheme.name"] == "none")]
+    base = runs[(runs["env_id"] == env_id) & (runs["learner"] == algo) & (runs["scheme.name"] == "none")]
     p = (stats.compare_means(g["first_part_return"].to_numpy(float), base["first_part_return"].to_numpy(float))["p_value"]
          if scheme != "none" and len(base) else np.nan)
     return {"p_vs_none": p}
@@ -104,10 +146,18 @@ def _steps(value: float) -> str:
     return "not reached" if not np.isfinite(value) else f"{value:,.0f}"  # most runs never got there
 
 
+def _steps_ci(r) -> str:
+    """The median env steps to the threshold and its bootstrap interval ("not reached" for inf)."""
+    if np.isnan(r.env_steps_to_threshold_ci_low) or not np.isfinite(r.env_steps_to_threshold_median):
+        return _steps(r.env_steps_to_threshold_median)
+    return (f"{_steps(r.env_steps_to_threshold_median)} ({_steps(r.env_steps_to_threshold_ci_low)}–"
+            f"{_steps(r.env_steps_to_threshold_ci_high)})")
+
+
 def markdown(out: pd.DataFrame) -> str:
     """The table as Markdown, one block of rows per env."""
     head = ["env", "algo", "scheme", "runs", "episodes (median env steps)", "converged (95 % Wilson CI)",
-            "median env steps to threshold", "mean return, first quarter (95 % CI)", "final eval return (95 % CI)",
+            "median env steps to threshold (95 % CI)", "mean return, first quarter (95 % CI)", "final eval return (95 % CI)",
             "p vs none (BH-adjusted)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in out.iterrows():
@@ -118,7 +168,7 @@ def markdown(out: pd.DataFrame) -> str:
         p = "—" if not np.isfinite(r.p_vs_none) else f"{r.p_vs_none_adjusted:.3f}"
         lines.append("| " + " | ".join([
             r.env, r.algo, r.scheme, str(r.runs), f"{r.episodes} ({r.env_steps_median:,.0f})", conv,
-            _steps(r.env_steps_to_threshold_median),
+            _steps_ci(r),
             f"{r.first_part_return:.4g} ({r.first_part_ci_low:.4g}, {r.first_part_ci_high:.4g})", final, p]) + " |")
     return "\n".join(lines) + "\n"
 
@@ -133,9 +183,9 @@ def write_table(dirs: list[Path], out_dir: Path) -> list[Path]:
     files.write_atomic(out_dir / "table.csv", out.to_csv(index=False, lineterminator="\n"))
     files.write_atomic(out_dir / "table.md", markdown(out))
     written = [out_dir / "table.csv", out_dir / "table.md"]
-    for env_id, env_runs in _order(runs).groupby("env.id", sort=False):
+    for env_id, env_runs in _order(runs).groupby("env_id", sort=False):
         panels, titles = {}, {}
-        for algo, g in env_runs.groupby("algo.name", sort=False):
+        for algo, g in env_runs.groupby("learner", sort=False):
             panels[algo] = figures.curve_bands(g, col.curves, ["scheme.name"])
             titles[algo] = f"{env_id}, {algo} ({len(g)} runs)"
         path = out_dir / f"{env_id}.png"

@@ -19,8 +19,8 @@ import numpy as np
 import pandas as pd
 
 from pba_bench import files
-from pba_bench.envs import registry
 from pba_bench.report.collect import collect
+from pba_bench.report.suite import env_id
 
 PUBLISHED = Path(__file__).with_name("zoo_benchmark.csv")
 SB3_NAMES = {"sb3_a2c": "a2c", "sb3_ppo": "ppo", "sb3_dqn": "dqn"}
@@ -31,17 +31,11 @@ def published() -> pd.DataFrame:
     return pd.read_csv(PUBLISHED, comment="#")
 
 
-def _gym_id(run: pd.Series) -> str:
-    env = {k.split(".", 1)[1]: v for k, v in run.items() if k.startswith("env.") and not pd.isna(v)}
-    spec = registry.spec(env["name"])
-    return registry.gym_id(spec.schema(**{k: v for k, v in env.items() if k in spec.schema.__dataclass_fields__}))
-
-
 def table(dirs: list[Path]) -> pd.DataFrame:
     """The check's rows (see the module docstring), in the order of the Zoo's published table."""
     runs = collect(dirs).runs
     runs = runs[runs["max_env_steps"].notna()].copy()
-    runs["env_id"] = [_gym_id(r) for _, r in runs.iterrows()]
+    runs["env_id"] = [env_id(r) for _, r in runs.iterrows()]
     runs["algo"] = runs["algo.name"].map(SB3_NAMES)
     rows = []
     for (env_id, algo), g in runs.groupby(["env_id", "algo"], sort=False):
