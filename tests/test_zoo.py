@@ -134,3 +134,19 @@ def test_a_normalised_run_saves_its_statistics_and_its_greedy_policy_reads_them(
     assert not np.array_equal(scale(obs), obs) and np.isfinite(scale(obs)).all()
     act, _ = sb3.greedy(run, result)
     assert act(obs).shape == (1,)
+
+
+def test_the_zoo_check_puts_our_final_evaluations_beside_the_published_numbers(tmp_path):
+    from pba_bench import runner
+    from pba_bench.report import zoo as zoo_report
+
+    for seed in (0, 1):
+        overrides = ["env=cartpole", "algo=sb3_ppo", "algo.preset=zoo", "scheme=none", f"seed={seed}",
+                     "max_env_steps=256", "eval_episodes=2"]
+        runner.run(resolved(overrides), tmp_path / f"seed={seed}")
+    table = zoo_report.table([tmp_path])
+    row = table.iloc[0]
+    assert len(table) == 1 and (row.algo, row.env_id, row.scheme, row.seeds, row.env_steps) == \
+        ("ppo", "CartPole-v1", "none", 2, 256)
+    assert row.zoo_mean == 500.0 and row.zoo_n_timesteps == 100_000  # benchmark.md's row, as the CSV cites it
+    assert "| ppo | CartPole-v1 | none | 2 | 256 |" in zoo_report.markdown(table)

@@ -1,7 +1,7 @@
 """The RL Zoo check (``scripts/zoo_check.sh``): each tuned learner's final evaluation beside the
 number the Zoo publishes for it.
 
-``python -m pba_bench.report.zoo DIR... --out OUT``: one row per (gymnasium id, algo) over the
+``python -m pba_bench.report.zoo DIR... --out OUT``: one row per (gymnasium id, algo, scheme) over the
 complete step-budget runs under the folders: seeds, env steps per run, the mean over seeds of each
 run's final evaluation (``final_eval_return``: ``eval_episodes`` deterministic episodes after
 training) with the std over seeds and the seeds' minimum and maximum, and the Zoo's published mean
@@ -38,9 +38,9 @@ def table(dirs: list[Path]) -> pd.DataFrame:
     runs["env_id"] = [env_id(r) for _, r in runs.iterrows()]
     runs["algo"] = runs["algo.name"].map(SB3_NAMES)
     rows = []
-    for (env_id, algo), g in runs.groupby(["env_id", "algo"], sort=False):
+    for (task, algo, scheme), g in runs.groupby(["env_id", "algo", "scheme.name"], sort=False):
         finals = g["final_eval_return"].to_numpy(float)
-        rows.append({"algo": algo, "env_id": env_id, "seeds": len(g), "env_steps": int(g["env_steps"].iloc[0]),
+        rows.append({"algo": algo, "env_id": task, "scheme": scheme, "seeds": len(g), "env_steps": int(g["env_steps"].iloc[0]),
                      "final_eval_mean": float(finals.mean()), "final_eval_std": float(finals.std(ddof=1))
                      if len(finals) > 1 else float("nan"), "final_eval_min": float(finals.min()),
                      "final_eval_max": float(finals.max()),
@@ -50,16 +50,16 @@ def table(dirs: list[Path]) -> pd.DataFrame:
                                                  "n_timesteps": "zoo_n_timesteps"}), on=["algo", "env_id"], how="left")
     spread = out["final_eval_std"].where(out["final_eval_std"] > 0)
     out["gap_in_seed_stds"] = (out["final_eval_mean"] - out["zoo_mean"]) / spread
-    return out.sort_values(["env_id", "algo"]).reset_index(drop=True)
+    return out.sort_values(["env_id", "algo", "scheme"]).reset_index(drop=True)
 
 
 def markdown(df: pd.DataFrame) -> str:
     """The table as Markdown, numbers as the docs show them."""
-    lines = ["| algo | env | seeds | env steps | ours: final eval, mean ± std over seeds (min–max) | per seed | "
-             "Zoo's published (one agent, ± over episodes) |", "|---|---|---|---|---|---|---|"]
+    lines = ["| algo | env | scheme | seeds | env steps | ours: final eval, mean ± std over seeds (min–max) | per seed | "
+             "Zoo's published (one agent, ± over episodes; scheme none) |", "|---|---|---|---|---|---|---|---|"]
     for _, r in df.iterrows():
         zoo = "—" if pd.isna(r["zoo_mean"]) else f"{r['zoo_mean']:.1f} ± {r['zoo_std']:.1f}"
-        lines.append(f"| {r['algo']} | {r['env_id']} | {r['seeds']} | {r['env_steps']:,} | {r['final_eval_mean']:.1f} ± "
+        lines.append(f"| {r['algo']} | {r['env_id']} | {r['scheme']} | {r['seeds']} | {r['env_steps']:,} | {r['final_eval_mean']:.1f} ± "
                      f"{r['final_eval_std']:.1f} ({r['final_eval_min']:.1f}–{r['final_eval_max']:.1f}) | "
                      f"{r['per_seed']} | {zoo} |")
     return "\n".join(lines) + "\n"
