@@ -62,9 +62,18 @@ def per_run(col: Collection) -> pd.DataFrame:
                                      for r, e in zip(runs["run"], runs["episodes_to_converge"])]
     if "final_eval_return" not in runs:
         runs["final_eval_return"] = np.nan
-    runs["env_id"] = [env_id(r) for _, r in runs.iterrows()]
-    preset = runs["algo.preset"] if "algo.preset" in runs else pd.Series("sb3", index=runs.index)
-    runs["learner"] = [f"{a} (zoo)" if p == "zoo" else a for a, p in zip(runs["algo.name"], preset)]
+    return with_row_keys(runs)
+
+
+def with_row_keys(runs: pd.DataFrame) -> pd.DataFrame:
+    """``runs`` with the table's row keys: ``env_id`` (``env_id``) and ``learner`` (the algo, marked
+    ``(zoo)`` under ``algo.preset=zoo``); columns already there are kept."""
+    runs = runs.copy()
+    if "env_id" not in runs:
+        runs["env_id"] = [env_id(r) for _, r in runs.iterrows()]
+    if "learner" not in runs:
+        preset = runs["algo.preset"] if "algo.preset" in runs else pd.Series("sb3", index=runs.index)
+        runs["learner"] = [f"{a} (zoo)" if p == "zoo" else a for a, p in zip(runs["algo.name"], preset)]
     return runs
 
 
@@ -115,9 +124,9 @@ def _threshold(g: pd.DataFrame, _: pd.DataFrame) -> dict:
 
 
 def _p_vs_none(g: pd.DataFrame, runs: pd.DataFrame) -> dict:
-    """Two-sided permutation p of the first-quarter return against ``none`` of the same env and algo."""
-    env_id, algo, scheme = (g[k].iloc[0] for k in ROW_KEYS)
-    base = runs[(runs["env_id"] == env_id) & (runs["learner"] == algo) & (runs["scheme.name"] == "none")]
+    """Two-sided permutation p of the first-quarter return against ``none`` of the same env and learner."""
+    task, learner, scheme = (g[k].iloc[0] for k in ROW_KEYS)
+    base = runs[(runs["env_id"] == task) & (runs["learner"] == learner) & (runs["scheme.name"] == "none")]
     p = (stats.compare_means(g["first_part_return"].to_numpy(float), base["first_part_return"].to_numpy(float))["p_value"]
          if scheme != "none" and len(base) else np.nan)
     return {"p_vs_none": p}
@@ -133,7 +142,7 @@ METRICS = [tables.runs_count, _budget, tables.converged_share, _threshold,
 def table(runs: pd.DataFrame) -> pd.DataFrame:
     """One row per (env id, algo, scheme) of ``per_run``'s runs (``tables.build`` with ``METRICS``);
     see the module docstring."""
-    out = tables.build(_order(runs), list(ROW_KEYS), METRICS, sort=False)
+    out = tables.build(_order(with_row_keys(runs)), list(ROW_KEYS), METRICS, sort=False)
     out = out.rename(columns=dict(zip(ROW_KEYS, ("env", "algo", "scheme"))))
     tested = out["p_vs_none"].notna()
     out["p_vs_none_adjusted"] = np.nan
