@@ -13,7 +13,6 @@ runs with seed < 20 (and a band of one standard error), a panel per advice.
 
 from __future__ import annotations
 
-import argparse
 import functools
 from pathlib import Path
 
@@ -144,12 +143,9 @@ def write(dirs: list[Path], out_dir: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m pba_bench.report.advice", description=__doc__.splitlines()[0])
-    parser.add_argument("dirs", nargs="+", type=Path)
-    parser.add_argument("--out", type=Path, required=True)
-    args = parser.parse_args(argv)
-    for path in write(args.dirs, args.out):
-        print(f"wrote {path}")
+    from pba_bench.report.cli import folders_command
+
+    folders_command("python -m pba_bench.report.advice", __doc__, write, argv)
 
 
 if __name__ == "__main__":

@@ -28,7 +28,6 @@ interval), and a performance profile.
 
 from __future__ import annotations
 
-import argparse
 from pathlib import Path
 
 import numpy as np
@@ -183,12 +182,9 @@ def write(dirs: list[Path], out_dir: Path) -> list[Path]:
 
 
 def main(argv: list[str] | None = None) -> None:
-    parser = argparse.ArgumentParser(prog="python -m pba_bench.report.aggregate", description=__doc__.splitlines()[0])
-    parser.add_argument("dirs", nargs="+", type=Path)
-    parser.add_argument("--out", type=Path, required=True)
-    args = parser.parse_args(argv)
-    for path in write(args.dirs, args.out):
-        print(path)
+    from pba_bench.report.cli import folders_command
+
+    folders_command("python -m pba_bench.report.aggregate", __doc__, write, argv)
 
 
 if __name__ == "__main__":

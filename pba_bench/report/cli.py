@@ -4,9 +4,22 @@ from __future__ import annotations
 
 import argparse
 import sys
+from collections.abc import Callable
 from pathlib import Path
 
 from pba_bench.report import NoRunsError, report
+
+
+def folders_command(prog: str, doc: str, write: Callable[[list[Path], Path], list[Path]],
+                    argv: list[str] | None = None) -> None:
+    """A report's command ``prog DIR... --out OUT``: ``write(dirs, out)`` over folders of runs,
+    printing each path it wrote (the advice table, the aggregate across tasks)."""
+    parser = argparse.ArgumentParser(prog=prog, description=doc.splitlines()[0])
+    parser.add_argument("dirs", nargs="+", type=Path)
+    parser.add_argument("--out", type=Path, required=True)
+    args = parser.parse_args(argv)
+    for path in write(args.dirs, args.out):
+        print(path)
 
 
 def main(argv: list[str] | None = None) -> None:

@@ -128,14 +128,7 @@ def plot_sweep(points: pd.DataFrame, x_key: str, title: str, path: Path) -> None
                     label=group)
     if log_x:
         ax.set_xscale("log")
-    ax.set_xlabel(label)
-    ax.set_ylabel("mean return, first 100 episodes (95 % CI)")
-    ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=7)
-    ax.grid(alpha=0.3)
-    fig.tight_layout()
-    fig.savefig(path, dpi=110)
-    plt.close(fig)
+    _finish(fig, ax, label, "mean return, first 100 episodes (95 % CI)", title, path)
 
 
 def plot_profiles(taus: np.ndarray, lines: dict[str, tuple], colors: dict[str, str], title: str, path: Path) -> None:
@@ -145,10 +138,16 @@ def plot_profiles(taus: np.ndarray, lines: dict[str, tuple], colors: dict[str, s
     for scheme, (share, low, high) in lines.items():
         ax.plot(taus, share, color=colors[scheme], label=scheme, lw=1.4)
         ax.fill_between(taus, low, high, color=colors[scheme], alpha=0.2, lw=0)
-    ax.set_xlabel("normalised final score τ (0: random policy, 1: threshold)")
-    ax.set_ylabel("fraction of runs with score > τ")
+    _finish(fig, ax, "normalised final score τ (0: random policy, 1: threshold)", "fraction of runs with score > τ",
+            title, path)
+
+
+def _finish(fig, ax, xlabel: str, ylabel: str, title: str, path: Path) -> None:
+    """One panel's labels, title, legend and grid, then the figure written and closed."""
+    ax.set_xlabel(xlabel)
+    ax.set_ylabel(ylabel)
     ax.set_title(title, fontsize=9)
-    ax.legend(fontsize=8)
+    ax.legend(fontsize=7)
     ax.grid(alpha=0.3)
     fig.tight_layout()
     fig.savefig(path, dpi=110)
