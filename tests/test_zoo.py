@@ -104,7 +104,6 @@ def test_episodes_of_several_envs_are_merged_in_the_order_they_ended_ties_by_env
     curve, order = sb3.merged_curve([_Recorded([3, 2]), _Recorded([2, 3]), _Recorded([5])])
     assert order == [(1, 0), (0, 0), (0, 1), (1, 1), (2, 0)]
     assert curve["length"] == [2, 3, 2, 3, 5]
-    assert curve["training_env_steps"] == [6, 9, 15, 15, 15]  # 3 envs x the VecEnv step the episode ended at
 
 
 def test_a_step_budget_run_stops_at_its_env_steps_and_ends_with_a_final_evaluation(tmp_path):
@@ -117,8 +116,6 @@ def test_a_step_budget_run_stops_at_its_env_steps_and_ends_with_a_final_evaluati
     assert summary["env_steps"] == 512 and summary["final_eval_return"] > 0
     curve = files.read_curve(tmp_path / "run")
     assert len(curve) == summary["episodes"] and curve["length"].sum() <= 512
-    ends = curve["training_env_steps"].to_numpy()
-    assert (np.diff(ends) >= 0).all() and ends[-1] <= 512 and (ends % 2 == 0).all()
     assert sweep.incomplete_reason(tmp_path / "run", cfg) is None
     again = runner.run(cfg, tmp_path / "again")
     assert files.read_curve(tmp_path / "again").equals(curve) and again["final_eval_return"] == summary["final_eval_return"]

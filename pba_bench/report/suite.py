@@ -3,7 +3,8 @@
 ``python -m pba_bench.report.suite table DIR... --out OUT``: one row per (env id, learner, scheme) over
 every complete run under the folders: runs; converged % with a Wilson 95 % CI (the env's rule);
 median env steps to the threshold with a bootstrap 95 % CI (a run that never reached it counts as
-more than its budget; env steps summed over a VecEnv's envs, ``training_env_steps``);
+more than its budget; n/a for runs of several envs stepped together, whose curves do not count
+the other envs' unfinished episodes);
 mean env return over the first quarter of training episodes with a bootstrap 95 % CI; the final
 evaluation's mean return (``eval.csv``'s last point) with a bootstrap CI; and each scheme's
 two-sided permutation-test p-value against ``none`` (same env and algo) on the first-quarter
@@ -30,7 +31,6 @@ from pba_bench.envs import registry
 from pba_bench.report import figures, stats, tables
 from pba_bench.report.collect import Collection, collect
 from pba_bench.trainers import registry as algos
-from pba_bench.trainers.result import TRAINING_STEPS
 
 ROW_KEYS = ("env_id", "learner", "scheme.name")
 SCHEME_ORDER = ("none", "pbrs", "ahead", "back", "dpba", "pies")
@@ -42,24 +42,24 @@ def first_part_return(curve: pd.DataFrame) -> float:
     return metrics.early_return(curve["env_return"].to_numpy(float), max(1, int(len(curve) * FIRST_PART)))
 
 
-def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge) -> float:
+def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge, n_envs: int = 1) -> float:
     """Env steps taken by the end of episode ``episodes_to_converge`` (inf if it never converged):
-    the curve's ``training_env_steps`` where envs stepped together (every env's steps by then),
-    else the episodes' lengths summed."""
+    the episodes' lengths summed. NaN for a run of several envs stepped together (``algo.n_envs``
+    > 1): the other envs' unfinished episodes count too, and its curve does not say how far they were."""
     if episodes_to_converge is None or not np.isfinite(float(episodes_to_converge)):
         return np.inf
-    k = int(episodes_to_converge)
-    if TRAINING_STEPS in curve:
-        return float(curve[TRAINING_STEPS].to_numpy(np.int64)[k - 1])
-    return float(curve["length"].to_numpy(np.int64)[:k].sum())
+    if n_envs > 1:
+        return np.nan
+    return float(curve["length"].to_numpy(np.int64)[:int(episodes_to_converge)].sum())
 
 
 def per_run(col: Collection) -> pd.DataFrame:
     """The runs with the suite's per-run measures added (runs without a curve left out)."""
     runs = col.runs[col.runs["run"].isin(col.curves)].copy()
     runs["first_part_return"] = [first_part_return(col.curves[r]) for r in runs["run"]]
-    runs["env_steps_to_converge"] = [env_steps_to_converge(col.curves[r], e)
-                                     for r, e in zip(runs["run"], runs["episodes_to_converge"])]
+    n_envs = runs["algo.n_envs"].fillna(1).astype(int) if "algo.n_envs" in runs else pd.Series(1, index=runs.index)
+    runs["env_steps_to_converge"] = [env_steps_to_converge(col.curves[r], e, n)
+                                     for r, e, n in zip(runs["run"], runs["episodes_to_converge"], n_envs)]
     if "final_eval_return" not in runs:
         runs["final_eval_return"] = np.nan
     return with_row_keys(runs)
@@ -152,6 +152,8 @@ def table(runs: pd.DataFrame) -> pd.DataFrame:
 
 
 def _steps(value: float) -> str:
+    if np.isnan(value):
+        return "n/a"  # several envs stepped together: not countable from the curve
     return "not reached" if not np.isfinite(value) else f"{value:,.0f}"  # most runs never got there
 
 

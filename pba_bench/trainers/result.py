@@ -18,10 +18,7 @@ def columns_for(env_name: str) -> tuple[str, ...]:
     return CURVE_COLUMNS + registry.spec(env_name).episode_stats.columns
 
 
-# The training env steps, summed over a VecEnv's envs, by the end of each episode: a curve column of
-# runs whose envs step together (n_envs > 1, or a step budget), where a row's own length is not them.
-TRAINING_STEPS = "training_env_steps"
-_DTYPES = {"reached_goal": np.bool_, "length": np.int64, TRAINING_STEPS: np.int64}  # every other column is float64
+_DTYPES = {"reached_goal": np.bool_, "length": np.int64}  # every other column is float64
 
 
 def zero_curve(episodes: int) -> dict[str, np.ndarray]:

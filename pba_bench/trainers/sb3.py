@@ -23,7 +23,7 @@ from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers.episodes import Progress, make_recorded_env
 from pba_bench.trainers.registry import SB3_ADVISED, SB3_CLASSES, load
-from pba_bench.trainers.result import TRAINING_STEPS, RunResult, curve_arrays
+from pba_bench.trainers.result import RunResult, curve_arrays
 
 NORMALIZATION = "vecnormalize.npz"  # a saved policy's VecNormalize statistics (algo.normalize)
 
@@ -54,15 +54,13 @@ def _vec_env(run, recorders: list):
 def merged_curve(recorders: list) -> tuple[dict[str, list], list[int]]:
     """The episodes of n envs stepped together, as one curve in the order they ended (ties by env
     index), and the order as (recorder, episode) positions. Env i's k-th episode ended at the
-    VecEnv step that is the sum of its first k lengths: every env steps once per VecEnv step, so
-    n times that step is the training env steps by then (``TRAINING_STEPS``)."""
+    VecEnv step that is the sum of its first k lengths: every env steps once per VecEnv step."""
     ends = []
     for i, r in enumerate(recorders):
         ends.extend((int(t), i, k) for k, t in enumerate(np.cumsum(r.curve["length"], dtype=np.int64)))
     ends.sort()
     columns = recorders[0].curve.keys()
     curve = {c: [recorders[i].curve[c][k] for _, i, k in ends] for c in columns}
-    curve[TRAINING_STEPS] = [t * len(recorders) for t, _, _ in ends]
     return curve, [(i, k) for _, i, k in ends]
 
 
@@ -136,9 +134,6 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
         torch.set_num_threads(threads)
     curve_lists, order = merged_curve(recorders)
     kept = len(order) if budget is not None else episodes
-    together = budget is not None or algo.n_envs > 1  # else the column is the lengths' running sum: left out
-    if not together:
-        del curve_lists[TRAINING_STEPS]
     curve = curve_arrays({c: v[:kept] for c, v in curve_lists.items()})
     diagnostics = {"shaping_abs": np.array([recorders[i].shaping_abs[k] for i, k in order[:kept]])}
     if exploration:
@@ -147,8 +142,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
         diagnostics = None
     env_steps = int(model.num_timesteps) if budget is not None else int(curve["length"].sum())
     return RunResult(curve=curve, env_steps=env_steps, evaluation=recorder_eval.table(),
-                     diagnostics=diagnostics, saved=model_files(model, normalized), snapshots=recorder_eval.snapshots,
-                     extra_columns=(TRAINING_STEPS,) if together else ())
+                     diagnostics=diagnostics, saved=model_files(model, normalized), snapshots=recorder_eval.snapshots)
 
 
 def model_files(model, normalized=None) -> dict[str, bytes]:
