@@ -1,0 +1,7 @@
+- env=acrobot
+- algo=sb3_ppo
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=0
+- eval_episodes=20
