@@ -22,8 +22,10 @@ resume outputs/sb3_mountain_car env=mountain_car algo=sb3_a2c scheme=none,pbrs,b
 resume outputs/lr_sensitivity/gridworld $SCHEMES seed=0-19 algo.lr_actor=0.2,0.05,0.01,0.002 env.alias=true,false
 resume outputs/lr_sensitivity/mountain_car env=mountain_car algo=ac_nn $SCHEMES seed=0-19 \
   algo.lr_actor=1e-5,1e-4,1e-3 batch_size=120
-resume outputs/zoo_check/sb3_ppo env=cartpole,acrobot,mountain_car_v0,mountain_car algo=sb3_ppo algo.preset=zoo \
-  budget=zoo scheme=none seed=0-4 eval_episodes=20
+for algo in sb3_ppo sb3_a2c; do
+  resume outputs/zoo_check/$algo env=cartpole,acrobot,mountain_car_v0,mountain_car algo=$algo algo.preset=zoo \
+    budget=zoo scheme=none seed=0-4 eval_episodes=20
+done
 python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
 python scripts/authors_code_mountain_car.py --check-resume || status=1  # its mountain car (outputs/authors_code/mountain_car)
 bash scripts/advice.sh --check-resume || status=1  # DPBA and PIES (outputs/advice)

@@ -230,6 +230,7 @@ batch_spec: null
 setting: paper_text
 eval_every: 0
 eval_episodes: 20
+eval_every_steps: 0
 save_policy: true
 save_every: 0
 logger: none

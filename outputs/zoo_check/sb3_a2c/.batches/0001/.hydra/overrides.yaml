@@ -1,0 +1,8 @@
+- env=cartpole
+- algo=sb3_a2c
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=1
+- eval_episodes=20
+- batch_spec=/work/main/outputs/zoo_check/sb3_a2c/.batches/0001.json

@@ -1,0 +1,7 @@
+- env=mountain_car
+- algo=sb3_a2c
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=1
+- eval_episodes=20
