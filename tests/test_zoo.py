@@ -147,3 +147,10 @@ def test_the_zoo_check_puts_our_final_evaluations_beside_the_published_numbers(t
         ("ppo", "CartPole-v1", "none", 2, 256)
     assert row.zoo_mean == 500.0 and row.zoo_n_timesteps == 100_000  # benchmark.md's row, as the CSV cites it
     assert "| ppo | CartPole-v1 | none | 2 | 256 |" in zoo_report.markdown(table)
+
+
+def test_dqn_reads_its_entry_with_its_policy_kwargs_string():
+    cfg = resolved(["env=cartpole", "algo=sb3_dqn", "algo.preset=zoo", "scheme=ahead", "budget=zoo"])
+    assert cfg.max_env_steps == 50_000 and cfg.algo.n_envs == 1
+    assert cfg.algo.hyperparams["policy_kwargs"] == "dict(net_arch=[256, 256])"  # as the Zoo writes it
+    build.check(cfg)
