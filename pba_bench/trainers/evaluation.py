@@ -105,7 +105,7 @@ class Recorder:
     """One run's evaluation points, in ``COLUMNS`` order (a ``Run``'s plan, budget, seed and env)."""
 
     def __init__(self, run):
-        # A step budget (run.max_env_steps) has no last episode: its final point is ``final``'s.
+        # A step budget (run.max_env_steps) has no last episode: its trainer adds the final ``point``.
         self.plan, self.run_seed = run.evaluation, run.seed
         self.total = run.episodes if run.max_env_steps is None else math.inf
         self.env, self.env_spec = run.env, run.env_spec
@@ -128,17 +128,12 @@ class Recorder:
 
     def point(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
               for_env: Callable = lambda a: a) -> None:
-        """An evaluation point now, after ``done`` episodes and ``env_steps`` steps (one due by env
-        steps, ``plan.steps_due``)."""
+        """An evaluation point now, after ``done`` episodes and ``env_steps`` steps: one due by env
+        steps (``plan.steps_due``), or the one that ends a step-budget run whatever ``eval_every``
+        says, as the RL Zoo evaluates."""
         out = run_episodes(self.env, act, self.run_seed, self.plan.episodes, for_env, self.env_spec)
         self.rows.append((done, env_steps, float(out["return"].mean()), float(out["return"].std()),
                           float(out["length"].mean()), float(out["terminated"].mean())))
-
-    def final(self, done: int, env_steps: int, act: Callable[[np.ndarray], np.ndarray],
-              for_env: Callable = lambda a: a) -> None:
-        """The evaluation point that ends a step-budget run, whatever ``eval_every`` says: the m
-        episodes after ``done`` training episodes (``env_steps`` steps), as the RL Zoo evaluates."""
-        self.point(done, env_steps, act, for_env)
 
     def table(self) -> dict[str, np.ndarray] | None:
         """The recorded points as columns (``episode``, ``env_steps`` int64), or None without evaluation."""

@@ -129,7 +129,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
         total = budget if budget is not None else episodes * recorders[0].spec.max_episode_steps * algo.n_envs + 1
         model.learn(total_timesteps=total, callback=StopAtBudget())
         if budget is not None:
-            recorder_eval.final(finished(), int(model.num_timesteps), act(model))
+            recorder_eval.point(finished(), int(model.num_timesteps), act(model))  # the final evaluation
     finally:
         torch.set_num_threads(threads)
     curve_lists, order = merged_curve(recorders)
