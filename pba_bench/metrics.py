@@ -40,11 +40,14 @@ def early_return(env_return: np.ndarray, n: int) -> float:
     return float(np.asarray(env_return, dtype=float)[:n].mean())
 
 
-def summarize(curve: dict[str, np.ndarray], convergence: dict, env_steps: int | None = None) -> dict:
+def summarize(curve: dict[str, np.ndarray], convergence: dict, env_steps: int | None = None,
+              episode_end_steps: np.ndarray | None = None) -> dict:
     """The deterministic part of ``summary.json``: sizes, early mean return, late success, and the env's
     ``convergence`` fields (``converged``: True, False or None when the env has no rule;
     ``episodes_to_converge``; the rule's own fields after them). ``env_steps``: the steps trained
-    (default: the curve's; a step budget also counts the unfinished episodes' steps)."""
+    (default: the curve's; a step budget also counts the unfinished episodes' steps). With
+    ``episode_end_steps`` (env steps done when each episode ended, several envs stepped together)
+    also ``env_steps_to_converge``: those at the converging episode's end (None if it never did)."""
     env_return = curve["env_return"]
     reached = curve["reached_goal"]
     extra = {k: v for k, v in convergence.items() if k not in ("converged", "episodes_to_converge")}
@@ -57,7 +60,14 @@ def summarize(curve: dict[str, np.ndarray], convergence: dict, env_steps: int | 
         "converged": convergence["converged"],
         "episodes_to_converge": convergence["episodes_to_converge"],
         **extra,
+        **({} if episode_end_steps is None else {"env_steps_to_converge": _steps_at(
+            episode_end_steps, convergence["episodes_to_converge"])}),
     }
+
+
+def _steps_at(episode_end_steps: np.ndarray, episode: int | None) -> int | None:
+    """The env steps done when 1-based ``episode`` ended (None for None)."""
+    return None if episode is None else int(episode_end_steps[int(episode) - 1])
 
 
 def summarize_evaluation(points: dict[str, np.ndarray]) -> dict:

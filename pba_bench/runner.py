@@ -63,7 +63,8 @@ def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timin
         saved.write(run_dir, result)
     if run.config.get("logger", "none") == "tensorboard":
         tensorboard_log.write(run_dir, run, result)
-    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result), result.env_steps), **evaluated,
+    summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result), result.env_steps,
+                                                                 result.episode_end_steps), **evaluated,
                **extra, "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
                                    **(extra_timing or {})}}
     files.write_json(run_dir / files.SUMMARY, summary)

@@ -162,6 +162,9 @@ def test_first_quarter_return_and_env_steps_to_threshold_by_hand():
     assert suite.first_part_return(curve) == 2.0  # the first 2 of 8 episodes
     assert suite.env_steps_to_converge(curve, 3) == 60.0
     assert suite.env_steps_to_converge(curve, None) == math.inf
+    # several envs stepped together: the summary's count, not the lengths (which miss the other envs')
+    assert suite.env_steps_to_converge(curve, 3, n_envs=4, recorded=128.0) == 128.0
+    assert math.isnan(suite.env_steps_to_converge(curve, 3, n_envs=4))
 
 
 def test_the_table_by_hand():

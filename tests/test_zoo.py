@@ -101,9 +101,22 @@ class _Recorded:
 
 def test_episodes_of_several_envs_are_merged_in_the_order_they_ended_ties_by_env_index():
     # env 0 ends at steps 3, 5; env 1 at 2, 5; env 2 at 5
-    curve, order = sb3.merged_curve([_Recorded([3, 2]), _Recorded([2, 3]), _Recorded([5])])
+    curve, order, vec_steps = sb3.merged_curve([_Recorded([3, 2]), _Recorded([2, 3]), _Recorded([5])])
     assert order == [(1, 0), (0, 0), (0, 1), (1, 1), (2, 0)]
     assert curve["length"] == [2, 3, 2, 3, 5]
+    assert vec_steps == [2, 3, 5, 5, 5]
+
+
+def test_the_summary_counts_every_envs_steps_at_the_converging_episodes_end():
+    from pba_bench import metrics
+
+    curve = {"env_return": np.array([1.0, 2.0, 3.0]), "reached_goal": np.zeros(3, bool), "length": np.array([2, 3, 2])}
+    # two envs: episodes ended at VecEnv steps 2, 3, 4, i.e. after 4, 6 and 8 env steps in all
+    summary = metrics.summarize(curve, {"converged": True, "episodes_to_converge": 2}, 8, np.array([4, 6, 8]))
+    assert summary["env_steps_to_converge"] == 6 and summary["env_steps"] == 8
+    never = metrics.summarize(curve, {"converged": False, "episodes_to_converge": None}, 8, np.array([4, 6, 8]))
+    assert never["env_steps_to_converge"] is None
+    assert "env_steps_to_converge" not in metrics.summarize(curve, {"converged": False, "episodes_to_converge": None})
 
 
 def test_a_step_budget_run_stops_at_its_env_steps_and_ends_with_a_final_evaluation(tmp_path):
@@ -117,6 +130,11 @@ def test_a_step_budget_run_stops_at_its_env_steps_and_ends_with_a_final_evaluati
     curve = files.read_curve(tmp_path / "run")
     assert len(curve) == summary["episodes"] and curve["length"].sum() <= 512
     assert sweep.incomplete_reason(tmp_path / "run", cfg) is None
+    assert "env_steps_to_converge" in summary  # two envs: the summary counts both envs' steps
+    result = sb3.train_run(build.make_run(cfg))
+    ends = result.episode_end_steps  # each env's episodes end at its lengths' running sum, times 2 envs
+    assert len(ends) == len(curve) and (np.diff(ends) >= 0).all() and (ends % 2 == 0).all() and ends[-1] <= 512
+    assert (ends >= np.cumsum(curve["length"])).all() and ends[0] == 2 * curve["length"][0]  # finished steps <= all
     again = runner.run(cfg, tmp_path / "again")
     assert files.read_curve(tmp_path / "again").equals(curve) and again["final_eval_return"] == summary["final_eval_return"]
 

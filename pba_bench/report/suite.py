@@ -3,8 +3,8 @@
 ``python -m pba_bench.report.suite table DIR... --out OUT``: one row per (env id, learner, scheme) over
 every complete run under the folders: runs; converged % with a Wilson 95 % CI (the env's rule);
 median env steps to the threshold with a bootstrap 95 % CI (a run that never reached it counts as
-more than its budget; n/a for runs of several envs stepped together, whose curves do not count
-the other envs' unfinished episodes);
+more than its budget; for several envs stepped together, the summary's ``env_steps_to_converge``,
+since their curves do not count the other envs' unfinished episodes);
 mean env return over the first quarter of training episodes with a bootstrap 95 % CI; the final
 evaluation's mean return (``eval.csv``'s last point) with a bootstrap CI; and each scheme's
 two-sided permutation-test p-value against ``none`` (same env and algo) on the first-quarter
@@ -42,14 +42,16 @@ def first_part_return(curve: pd.DataFrame) -> float:
     return metrics.early_return(curve["env_return"].to_numpy(float), max(1, int(len(curve) * FIRST_PART)))
 
 
-def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge, n_envs: int = 1) -> float:
+def env_steps_to_converge(curve: pd.DataFrame, episodes_to_converge, n_envs: int = 1,
+                          recorded: float = np.nan) -> float:
     """Env steps taken by the end of episode ``episodes_to_converge`` (inf if it never converged):
-    the episodes' lengths summed. NaN for a run of several envs stepped together (``algo.n_envs``
-    > 1): the other envs' unfinished episodes count too, and its curve does not say how far they were."""
+    the episodes' lengths summed. A run of several envs stepped together (``algo.n_envs`` > 1)
+    counts the other envs' unfinished episodes too, which its curve does not say: its summary's
+    ``env_steps_to_converge`` (``recorded``) is used, NaN where the summary has none."""
     if episodes_to_converge is None or not np.isfinite(float(episodes_to_converge)):
         return np.inf
     if n_envs > 1:
-        return np.nan
+        return float(recorded)
     return float(curve["length"].to_numpy(np.int64)[:int(episodes_to_converge)].sum())
 
 
@@ -58,8 +60,9 @@ def per_run(col: Collection) -> pd.DataFrame:
     runs = col.runs[col.runs["run"].isin(col.curves)].copy()
     runs["first_part_return"] = [first_part_return(col.curves[r]) for r in runs["run"]]
     n_envs = runs["algo.n_envs"].fillna(1).astype(int) if "algo.n_envs" in runs else pd.Series(1, index=runs.index)
-    runs["env_steps_to_converge"] = [env_steps_to_converge(col.curves[r], e, n)
-                                     for r, e, n in zip(runs["run"], runs["episodes_to_converge"], n_envs)]
+    recorded = runs["env_steps_to_converge"] if "env_steps_to_converge" in runs else pd.Series(np.nan, index=runs.index)
+    runs["env_steps_to_converge"] = [env_steps_to_converge(col.curves[r], e, n, s) for r, e, n, s in
+                                     zip(runs["run"], runs["episodes_to_converge"], n_envs, recorded.astype(float))]
     if "final_eval_return" not in runs:
         runs["final_eval_return"] = np.nan
     return with_row_keys(runs)

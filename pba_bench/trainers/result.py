@@ -56,7 +56,10 @@ class RunResult:
     None where a learner records none; ``saved`` the files of a learner that saves its policy itself
     (SB3's ``model.zip``; None: ``params`` are the saved policy); ``snapshots`` the saved-policy
     content at episode counts (``save_every``); ``diverged_at`` the episode and step (1-based) of a
-    diverged run's first non-finite update.
+    diverged run's first non-finite update; ``episode_end_steps`` the training env steps (summed over
+    the envs) done when each curve row's episode ended, from a trainer that steps several envs
+    together (its rows' lengths do not count the other envs' unfinished episodes); None where the
+    lengths' running sum is that count.
     """
 
     curve: dict[str, np.ndarray]
@@ -69,3 +72,4 @@ class RunResult:
     saved: dict[str, bytes] | None = None
     snapshots: dict[int, dict] = field(default_factory=dict)
     diverged_at: dict | None = None
+    episode_end_steps: np.ndarray | None = None

@@ -51,17 +51,18 @@ def _vec_env(run, recorders: list):
     return VecNormalize(vec, **kwargs)
 
 
-def merged_curve(recorders: list) -> tuple[dict[str, list], list[int]]:
+def merged_curve(recorders: list) -> tuple[dict[str, list], list[tuple[int, int]], list[int]]:
     """The episodes of n envs stepped together, as one curve in the order they ended (ties by env
-    index), and the order as (recorder, episode) positions. Env i's k-th episode ended at the
-    VecEnv step that is the sum of its first k lengths: every env steps once per VecEnv step."""
+    index), the order as (recorder, episode) positions, and the VecEnv step at which each ended.
+    Env i's k-th episode ended at the VecEnv step that is the sum of its first k lengths: every env
+    steps once per VecEnv step."""
     ends = []
     for i, r in enumerate(recorders):
         ends.extend((int(t), i, k) for k, t in enumerate(np.cumsum(r.curve["length"], dtype=np.int64)))
     ends.sort()
     columns = recorders[0].curve.keys()
     curve = {c: [recorders[i].curve[c][k] for _, i, k in ends] for c in columns}
-    return curve, [(i, k) for _, i, k in ends]
+    return curve, [(i, k) for _, i, k in ends], [t for t, _, _ in ends]
 
 
 def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
@@ -132,7 +133,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
             recorder_eval.point(finished(), int(model.num_timesteps), act(model))  # the final evaluation
     finally:
         torch.set_num_threads(threads)
-    curve_lists, order = merged_curve(recorders)
+    curve_lists, order, vec_steps = merged_curve(recorders)
     kept = len(order) if budget is not None else episodes
     curve = curve_arrays({c: v[:kept] for c, v in curve_lists.items()})
     diagnostics = {"shaping_abs": np.array([recorders[i].shaping_abs[k] for i, k in order[:kept]])}
@@ -141,7 +142,9 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     if not run.evaluation.diagnostics:
         diagnostics = None
     env_steps = int(model.num_timesteps) if budget is not None else int(curve["length"].sum())
-    return RunResult(curve=curve, env_steps=env_steps, evaluation=recorder_eval.table(),
+    # Several envs: an episode's end counts the other envs' steps too, which its curve row cannot tell.
+    end_steps = np.asarray(vec_steps[:kept], np.int64) * algo.n_envs if algo.n_envs > 1 else None
+    return RunResult(curve=curve, env_steps=env_steps, evaluation=recorder_eval.table(), episode_end_steps=end_steps,
                      diagnostics=diagnostics, saved=model_files(model, normalized), snapshots=recorder_eval.snapshots)
 
 
