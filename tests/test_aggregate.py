@@ -46,3 +46,12 @@ def test_the_table_has_a_row_per_learner_and_scheme_over_tasks_with_the_same_run
     assert out[["scheme", "runs_per_task"]].values.tolist() == [["none", 3], ["back", 3]]  # the common 3 seeds
     back = out[out.scheme == "back"].iloc[0]
     assert back.p_improvement_over_none == 1.0 and back.iqm > 0.85 and np.isnan(out.iloc[0].p_improvement_over_none)
+
+
+def test_a_task_whose_rule_counts_successes_scores_1_at_its_registered_reward_threshold():
+    with_threshold = pd.DataFrame({"env_id": ["CartPole-v1"] * 2, "converge_threshold": [475.0, 475.0]})
+    assert aggregate.top_score(with_threshold) == 475.0
+    successes = pd.DataFrame({"env_id": ["MountainCarContinuous-v0"], "converge_threshold": [np.nan]})
+    assert aggregate.top_score(successes) == 90.0  # gymnasium's registered "solved"
+    assert np.isnan(aggregate.top_score(pd.DataFrame({"env_id": ["Pendulum-v1"], "converge_threshold": [None]})))
+    assert aggregate.top_score(pd.DataFrame({"env_id": ["MountainCarContinuous-v0"]})) == 90.0

@@ -7,7 +7,9 @@ interval), and a performance profile.
 - **Score**: a run's ``final_eval_return`` (its last evaluation point: greedy / mean action, or a
   step-budget run's final evaluation), normalised per task as (score − random) / (threshold −
   random): 0 is a uniform random policy's mean env return over ``RANDOM_EPISODES`` episodes
-  (seeded, computed here), 1 the env's convergence threshold.
+  (seeded, computed here), 1 the env's convergence threshold, or for an env whose convergence rule
+  counts successes (the paper's mountain car) the id's registered ``reward_threshold`` (gym's
+  "solved": MountainCarContinuous-v0's 90); a task with neither is left out, named on stderr.
 - **Tasks**: a learner's tasks are those on which every scheme it is compared under has runs; each
   task keeps the same number of runs (the smallest seeds first), so the scores form the
   (runs × tasks) matrix of the paper.
@@ -28,6 +30,7 @@ interval), and a performance profile.
 
 from __future__ import annotations
 
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -93,15 +96,37 @@ def random_score(env_cfg, episodes: int = RANDOM_EPISODES, seed: int = SEED) -> 
     return float(evaluation.run_episodes(env_cfg, act, seed, episodes)["return"].mean())
 
 
+def top_score(runs_of_task: pd.DataFrame) -> float:
+    """A task's score of 1: its runs' convergence threshold, else its gymnasium id's registered
+    ``reward_threshold``, else NaN."""
+    if "converge_threshold" in runs_of_task:
+        threshold = pd.to_numeric(runs_of_task["converge_threshold"], errors="coerce").to_numpy(float)
+        if np.isfinite(threshold).any():
+            return float(threshold[np.isfinite(threshold)][0])
+    import gymnasium
+
+    task = runs_of_task["env_id"].iloc[0]
+    registered = gymnasium.spec(task).reward_threshold if task in gymnasium.registry else None
+    return np.nan if registered is None else float(registered)
+
+
 def normalised_scores(runs: pd.DataFrame) -> pd.DataFrame:
-    """``runs`` (``suite.per_run``'s) with ``random_score`` and ``normalised`` columns: each run's
-    final evaluation on its task's random-to-threshold scale; runs without one left out."""
+    """``runs`` (``suite.per_run``'s) with ``random_score``, ``top_score`` and ``normalised``
+    columns: each run's final evaluation on its task's random-to-threshold scale; runs without a
+    final evaluation, and tasks without a top score, left out."""
     runs = runs[np.isfinite(runs["final_eval_return"].to_numpy(float))].copy()
-    randoms = {}
+    randoms, tops = {}, {}
     for task, g in runs.groupby("env_id", sort=False):
-        randoms[task] = random_score(env_config(g.iloc[0]))
+        tops[task] = top_score(g)
+        if np.isfinite(tops[task]):
+            randoms[task] = random_score(env_config(g.iloc[0]))
+        else:
+            print(f"aggregate: {task} left out: no convergence threshold and no registered reward_threshold",
+                  file=sys.stderr)
+    runs = runs[runs["env_id"].isin(randoms)].copy()
     runs["random_score"] = runs["env_id"].map(randoms)
-    runs["normalised"] = (runs["final_eval_return"] - runs["random_score"]) / (runs["converge_threshold"] - runs["random_score"])
+    runs["top_score"] = runs["env_id"].map(tops)
+    runs["normalised"] = (runs["final_eval_return"] - runs["random_score"]) / (runs["top_score"] - runs["random_score"])
     return runs
 
 

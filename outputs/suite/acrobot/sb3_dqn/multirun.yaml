@@ -148,6 +148,10 @@ hydra:
         - resume
         - batch_size
         - batch_spec
+        - save_policy
+        - save_every
+        - logger
+        - diagnostics
   runtime:
     version: 1.3.8
     version_base: '1.3'
@@ -169,6 +173,7 @@ hydra:
       scheme: back
       env: acrobot
       algo: sb3_dqn
+      setting@_global_: paper_text/acrobot
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -207,6 +212,9 @@ algo:
   gamma: 0.99
   policy: MlpPolicy
   hyperparams: {}
+  preset: sb3
+  n_envs: 1
+  normalize: false
 seed: 0
 episodes: ${env.default_episodes}
 name: default
@@ -218,3 +226,10 @@ batch_spec: null
 setting: paper_text
 eval_every: 20
 eval_episodes: 10
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: episodes
+max_env_steps: null

@@ -149,6 +149,10 @@ hydra:
         - resume
         - batch_size
         - batch_spec
+        - save_policy
+        - save_every
+        - logger
+        - diagnostics
   runtime:
     version: 1.3.8
     version_base: '1.3'
@@ -170,6 +174,7 @@ hydra:
       scheme: back
       env: frozen_lake_8x8
       algo: q_learning
+      setting@_global_: paper_text/frozen_lake_8x8
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -224,3 +229,10 @@ batch_spec: null
 setting: paper_text
 eval_every: 300
 eval_episodes: 100
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: episodes
+max_env_steps: null

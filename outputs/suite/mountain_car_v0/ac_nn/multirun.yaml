@@ -150,6 +150,10 @@ hydra:
         - resume
         - batch_size
         - batch_spec
+        - save_policy
+        - save_every
+        - logger
+        - diagnostics
   runtime:
     version: 1.3.8
     version_base: '1.3'
@@ -171,6 +175,7 @@ hydra:
       scheme: back
       env: mountain_car_v0
       algo: ac_nn
+      setting@_global_: paper_text/mountain_car_v0
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -213,6 +218,16 @@ algo:
   - 64
   - 64
   dtype: float32
+  actor_hidden: null
+  critic_hidden: null
+  activation: tanh
+  init: torch_default
+  input_scaling: env
+  truncation: bootstrap
+  log_prob: unclipped
+  lookback_addback: false
+  adam: torch
+  critic_loss: half_squared
 seed: 0
 episodes: ${env.default_episodes}
 name: default
@@ -224,3 +239,10 @@ batch_spec: null
 setting: paper_text
 eval_every: 30
 eval_episodes: 10
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: episodes
+max_env_steps: null

@@ -147,6 +147,10 @@ hydra:
         - resume
         - batch_size
         - batch_spec
+        - save_policy
+        - save_every
+        - logger
+        - diagnostics
   runtime:
     version: 1.3.8
     version_base: '1.3'
@@ -168,6 +172,7 @@ hydra:
       scheme: none
       env: frozen_lake_8x8
       algo: soft_q
+      setting@_global_: paper_text/frozen_lake_8x8
       hydra/env: default
       hydra/callbacks: null
       hydra/job_logging: stdout
@@ -219,3 +224,10 @@ batch_spec: null
 setting: paper_text
 eval_every: 0
 eval_episodes: 10
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: episodes
+max_env_steps: null

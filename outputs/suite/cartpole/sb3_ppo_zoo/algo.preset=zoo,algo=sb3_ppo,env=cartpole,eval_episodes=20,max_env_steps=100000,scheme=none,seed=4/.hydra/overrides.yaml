@@ -1,0 +1,7 @@
+- env=cartpole
+- algo=sb3_ppo
+- algo.preset=zoo
+- max_env_steps=100000
+- scheme=none
+- seed=4
+- eval_episodes=20

@@ -1,0 +1,7 @@
+- env=mountain_car
+- algo=sb3_a2c
+- algo.preset=zoo
+- max_env_steps=100000
+- scheme=none
+- seed=2
+- eval_episodes=20

@@ -1,0 +1,49 @@
+env:
+  name: gym
+  id: MountainCar-v0
+  kwargs: {}
+  max_episode_steps: null
+  reward_threshold: null
+  default_episodes: 200
+  converge_window: 100
+  state_potential: pba_bench.suite.mountain_car_v0:energy
+  action_potential: pba_bench.suite.mountain_car_v0:push_along_velocity
+  advice_reward: null
+scheme:
+  name: none
+  potential: null
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
+algo:
+  name: sb3_a2c
+  gamma: 0.99
+  policy: MlpPolicy
+  hyperparams: {}
+  preset: zoo
+  n_envs: 1
+  normalize: false
+seed: 0
+episodes: ${env.default_episodes}
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: /work/main/outputs/suite/mountain_car_v0/sb3_a2c_zoo/.batches/0000.json
+setting: paper_text
+eval_every: 0
+eval_episodes: 20
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: episodes
+max_env_steps: 250000
