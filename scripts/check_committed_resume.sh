@@ -26,6 +26,8 @@ for algo in sb3_ppo sb3_a2c; do
   resume outputs/zoo_check/$algo env=cartpole,acrobot,mountain_car_v0,mountain_car algo=$algo algo.preset=zoo \
     budget=zoo scheme=none seed=0-4 eval_episodes=20
 done
+resume outputs/zoo_check/sb3_dqn env=cartpole,acrobot,mountain_car_v0 algo=sb3_dqn algo.preset=zoo budget=zoo \
+  scheme=none seed=0-4 eval_episodes=20
 python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
 python scripts/authors_code_mountain_car.py --check-resume || status=1  # its mountain car (outputs/authors_code/mountain_car)
 bash scripts/advice.sh --check-resume || status=1  # DPBA and PIES (outputs/advice)

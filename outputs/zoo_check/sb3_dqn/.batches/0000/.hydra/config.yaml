@@ -1,0 +1,49 @@
+env:
+  name: gym
+  id: CartPole-v1
+  kwargs: {}
+  max_episode_steps: null
+  reward_threshold: null
+  default_episodes: 400
+  converge_window: 100
+  state_potential: pba_bench.suite.cartpole:upright
+  action_potential: pba_bench.suite.cartpole:push_under_the_lean
+  advice_reward: null
+scheme:
+  name: none
+  potential: null
+  potential_kwargs: {}
+  terminal_potential: 0.0
+  state_potential: ${env.state_potential}
+  action_potential: ${env.action_potential}
+  lookback_start: zero
+  advice_reward: null
+  advice_lr: 0.1
+  acts_on: q
+  xi_episodes: 100
+algo:
+  name: sb3_dqn
+  gamma: 0.99
+  policy: MlpPolicy
+  hyperparams: {}
+  preset: zoo
+  n_envs: 1
+  normalize: false
+seed: 4
+episodes: ${env.default_episodes}
+name: default
+progress: true
+task: train
+resume: true
+batch_size: 40
+batch_spec: /work/main/outputs/zoo_check/sb3_dqn/.batches/0000.json
+setting: paper_text
+eval_every: 0
+eval_episodes: 20
+eval_every_steps: 0
+save_policy: true
+save_every: 0
+logger: none
+diagnostics: true
+budget: zoo
+max_env_steps: null

@@ -1,0 +1,8 @@
+- env=cartpole
+- algo=sb3_dqn
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=4
+- eval_episodes=20
+- batch_spec=/work/main/outputs/zoo_check/sb3_dqn/.batches/0000.json

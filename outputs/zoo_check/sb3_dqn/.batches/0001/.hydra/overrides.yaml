@@ -1,0 +1,8 @@
+- env=acrobot
+- algo=sb3_dqn
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=0
+- eval_episodes=20
+- batch_spec=/work/main/outputs/zoo_check/sb3_dqn/.batches/0001.json

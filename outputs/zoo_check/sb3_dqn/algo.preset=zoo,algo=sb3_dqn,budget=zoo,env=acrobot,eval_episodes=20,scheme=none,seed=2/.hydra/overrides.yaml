@@ -1,0 +1,7 @@
+- env=acrobot
+- algo=sb3_dqn
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=2
+- eval_episodes=20

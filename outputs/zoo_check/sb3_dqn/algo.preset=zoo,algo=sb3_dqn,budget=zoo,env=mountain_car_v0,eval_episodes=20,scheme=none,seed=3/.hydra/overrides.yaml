@@ -1,0 +1,7 @@
+- env=mountain_car_v0
+- algo=sb3_dqn
+- algo.preset=zoo
+- budget=zoo
+- scheme=none
+- seed=3
+- eval_episodes=20
