@@ -38,7 +38,7 @@ import pandas as pd
 from scipy import stats
 
 from pba_bench import files
-from pba_bench.envs import registry
+from pba_bench.envs import gym_env, registry
 from pba_bench.report.collect import collect
 from pba_bench.report.suite import SCHEME_ORDER, env_config, per_run
 from pba_bench.trainers import evaluation
@@ -103,10 +103,7 @@ def top_score(runs_of_task: pd.DataFrame) -> float:
         threshold = pd.to_numeric(runs_of_task["converge_threshold"], errors="coerce").to_numpy(float)
         if np.isfinite(threshold).any():
             return float(threshold[np.isfinite(threshold)][0])
-    import gymnasium
-
-    task = runs_of_task["env_id"].iloc[0]
-    registered = gymnasium.spec(task).reward_threshold if task in gymnasium.registry else None
+    registered = gym_env.registered(runs_of_task["env_id"].iloc[0]).reward_threshold
     return np.nan if registered is None else float(registered)
 
 
