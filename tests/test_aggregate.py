@@ -55,3 +55,12 @@ def test_a_task_whose_rule_counts_successes_scores_1_at_its_registered_reward_th
     assert aggregate.top_score(successes) == 90.0  # gymnasium's registered "solved"
     assert np.isnan(aggregate.top_score(pd.DataFrame({"env_id": ["Pendulum-v1"], "converge_threshold": [None]})))
     assert aggregate.top_score(pd.DataFrame({"env_id": ["MountainCarContinuous-v0"]})) == 90.0
+
+
+def test_a_folder_without_runs_is_one_line_not_a_traceback(tmp_path, capsys):
+    import pytest
+
+    with pytest.raises(SystemExit) as stop:
+        aggregate.main([str(tmp_path / "none"), "--out", str(tmp_path / "out")])
+    err = capsys.readouterr().err.strip()
+    assert stop.value.code == 2 and err.count("\n") == 0 and "error: no complete training runs" in err

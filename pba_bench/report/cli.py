@@ -18,7 +18,12 @@ def folders_command(prog: str, doc: str, write: Callable[[list[Path], Path], lis
     parser.add_argument("dirs", nargs="+", type=Path)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
-    for path in write(args.dirs, args.out):
+    try:
+        written = write(args.dirs, args.out)
+    except NoRunsError as exc:
+        print(f"{prog}: error: {exc}", file=sys.stderr)
+        sys.exit(2)
+    for path in written:
         print(path)
 
 

@@ -20,6 +20,7 @@ all their training episodes, averaged over seeds, as YAML.
 from __future__ import annotations
 
 import argparse
+import sys
 from pathlib import Path
 
 import numpy as np
@@ -27,6 +28,7 @@ import pandas as pd
 from scipy import stats as sps
 
 from pba_bench import files, metrics
+from pba_bench.errors import NoRunsError
 from pba_bench.envs import registry
 from pba_bench.report import figures, stats, tables
 from pba_bench.report.collect import Collection, collect
@@ -246,11 +248,15 @@ def main(argv: list[str] | None = None) -> None:
     parser.add_argument("dirs", nargs="+", type=Path)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
-    if args.what == "table":
-        for path in write_table(args.dirs, args.out):
-            print(path)
-    else:
-        print(write_tuned(args.dirs, args.out), end="")
+    try:
+        if args.what == "table":
+            for path in write_table(args.dirs, args.out):
+                print(path)
+        else:
+            print(write_tuned(args.dirs, args.out), end="")
+    except NoRunsError as exc:
+        print(f"python -m pba_bench.report.suite: error: {exc}", file=sys.stderr)
+        sys.exit(2)
 
 
 if __name__ == "__main__":
