@@ -105,8 +105,11 @@ COMMITTED = [
     # the suite: a whole tabular run (its eval.csv compared too), an ac_nn one's first episodes
     ("suite/frozen_lake_8x8/ac_tabular/algo.lr_actor=0.5,algo.lr_critic=0.01,algo=ac_tabular,env=frozen_lake_8x8,"
      "eval_episodes=100,eval_every=300,scheme=back,seed=3", None),
+    # float32 on discrete actions: 50 episodes pass episode 48, where a softmax sum rounded otherwise
+    # first parts from the stored curve (as on Acrobot at episode 3)
     ("suite/cartpole/ac_nn/algo.lr_actor=0.0003,algo.lr_critic=0.001,algo=ac_nn,env=cartpole,eval_episodes=10,"
-     "eval_every=40,scheme=back,seed=0", 2),
+     "eval_every=40,scheme=back,seed=0", 50),
+    ("suite/tuning/acrobot_ac_nn/algo.lr_actor=0.001,algo.lr_critic=0.001,algo=ac_nn,env=acrobot,scheme=none,seed=101", 4),
     # DQN whole: its epsilon schedule spans a fraction of the budget, so a shorter rerun is another run
     ("suite/acrobot/sb3_dqn/algo=sb3_dqn,env=acrobot,eval_episodes=10,eval_every=20,scheme=back,seed=1", None),
     # the advice experiments (packed): DPBA uncorrected with bad advice on the toy, PIES on the 20x20 grid

@@ -267,12 +267,19 @@ def _backward(w, w_off, b_off, sizes, acts, act, g, spare, grad):
 
 
 @numba.njit(cache=True, inline="always", error_model="numpy")
-def _softmax_scale(out, n):
-    """(m, total) of logits out[:n]: the largest, and sum_j e**(out[j] - m) in j order."""
+def _logit_max(out, n):
+    """The largest of logits out[:n] (the first of equals)."""
     m = out[0]
     for j in range(1, n):
         if out[j] > m:
             m = out[j]
+    return m
+
+
+@numba.njit(cache=True, inline="always", error_model="numpy")
+def _softmax_scale(out, n):
+    """(m, total) of logits out[:n]: the largest, and sum_j e**(out[j] - m) in j order."""
+    m = _logit_max(out, n)
     total = 0.0
     for j in range(n):
         total += exp_(out[j] - m)
@@ -304,9 +311,17 @@ def _head(out, kind, n, action, dlp, clipped, low, high):
             return log_(density + DENSITY_FLOOR)
         return lp
     a = int(action[0])
-    m, total = _softmax_scale(out, n)
+    # Not _softmax_scale: here the partition sum adds each e**(out[j] - m) as stored in dlp, i.e.
+    # rounded to the parameters' dtype. In float32 that differs from the unrounded sum in the last
+    # bits, and the committed float32 runs on discrete-action envs (outputs/suite's ac_nn rows)
+    # were computed this way; test_records reruns one past the first point the two part.
+    m = _logit_max(out, n)
+    total = 0.0
     for j in range(n):
-        dlp[j] = -exp_(out[j] - m) / total
+        dlp[j] = exp_(out[j] - m)
+        total += dlp[j]
+    for j in range(n):
+        dlp[j] = -dlp[j] / total
     dlp[a] += 1.0
     return out[a] - m - log_(total)
 
