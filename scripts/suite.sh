@@ -5,8 +5,9 @@
 #   2. ac_nn with those rates x none, pbrs, ahead, back x 10 seeds on MountainCar-v0, Acrobot-v1 and
 #      CartPole-v1; ac_tabular (4 schemes) and soft_q (none, pbrs) x 10 seeds on FrozenLake 8x8;
 #   3. Q-learning and SARSA (rate from scheme=none) x the six schemes x 10 seeds on FrozenLake 8x8;
-#   4. Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back x 5 seeds on the three, and DQN
-#      x none, pbrs, ahead, back;
+#   4. with --with-sb3-defaults: Stable-Baselines3 A2C and PPO with their defaults x none, pbrs, back, and DQN
+#      x none, pbrs, ahead, back, x 5 seeds on the three (the committed outputs/suite has them; left out
+#      of the default run to keep it within 2 hours on 2 cores, docs/suite.md#results);
 #   5. Stable-Baselines3 A2C and PPO tuned (the RL Zoo's hyperparameters, step budgets) x none, pbrs, back
 #      x 5 seeds on the three and the paper's mountain car;
 #   6. table.md / table.csv and a figure per task (python -m pba_bench.report.suite), the aggregate across
@@ -14,9 +15,16 @@
 # Budgets are each task's env.default_episodes (conf/env/<task>.yaml); evaluation episodes (greedy
 # / mean action) every $every episodes below and after the last. Resumes if interrupted. Both cores.
 # Never edit this file while it runs: bash reads it as it goes.
-#   bash scripts/suite.sh            # long-running
+#   bash scripts/suite.sh                        # long-running
+#   bash scripts/suite.sh --with-sb3-defaults    # as committed in outputs/suite
 set -euo pipefail
 cd "$(dirname "$0")/.."
+SB3_DEFAULTS=false
+case "${1:-}" in
+  "") ;;
+  --with-sb3-defaults) SB3_DEFAULTS=true ;;
+  *) echo "scripts/suite.sh: unknown argument '$1' (allowed: none, --with-sb3-defaults)" >&2; exit 2 ;;
+esac
 OUT=${OUT:-outputs/suite}
 start=$(date +%s)
 L=hydra/launcher=parallel
@@ -62,15 +70,18 @@ for algo in q_learning sarsa; do
     scheme.advice_reward=pba_bench.suite.frozen_lake_8x8:toward_goal_advice hydra.sweep.dir=$OUT/frozen_lake_8x8/$algo
 done
 
-# Stable-Baselines3 with its defaults. batch_size=5: one job per (algo, scheme), both workers busy.
-# DQN takes look-ahead advice too (biased action selection).
-for spec in $NEURAL; do
-  IFS=: read -r task every m <<< "$spec"
-  pba-bench -m $L env=$task algo=sb3_a2c,sb3_ppo scheme=none,pbrs,back seed=0-4 eval_every=$every \
-    eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3
-  pba-bench -m $L env=$task algo=sb3_dqn scheme=none,pbrs,ahead,back seed=0-4 eval_every=$every \
-    eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3_dqn
-done
+# Stable-Baselines3 with its defaults, on request (--with-sb3-defaults): what shaping does for an untuned
+# learner; the tuned rows below are the suite's SB3 baselines. batch_size=5: one job per (algo, scheme), both
+# workers busy. DQN takes look-ahead advice too (biased action selection).
+if $SB3_DEFAULTS; then
+  for spec in $NEURAL; do
+    IFS=: read -r task every m <<< "$spec"
+    pba-bench -m $L env=$task algo=sb3_a2c,sb3_ppo scheme=none,pbrs,back seed=0-4 eval_every=$every \
+      eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3
+    pba-bench -m $L env=$task algo=sb3_dqn scheme=none,pbrs,ahead,back seed=0-4 eval_every=$every \
+      eval_episodes=$m batch_size=5 hydra.sweep.dir=$OUT/$task/sb3_dqn
+  done
+fi
 
 # Stable-Baselines3 tuned: the RL Zoo's hyperparameters (algo.preset=zoo) x none, pbrs, back x 5 seeds, each
 # ending with 20 deterministic evaluation episodes; the paper's mountain car (MountainCarContinuous-v0) joins
@@ -87,5 +98,5 @@ done
 TASKS="$OUT/mountain_car_v0 $OUT/acrobot $OUT/cartpole $OUT/frozen_lake_8x8 $OUT/mountain_car"
 python -m pba_bench.report.suite table $TASKS --out $OUT
 python -m pba_bench.report.aggregate $TASKS --out $OUT  # IQM, P(scheme > none), performance profiles
-python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/suite.sh"
+python scripts/write_manifest.py "$OUT" --wall-s $(( $(date +%s) - start )) --command "bash scripts/suite.sh${1:+ $1}"
 echo "done in $(( $(date +%s) - start ))s"

@@ -1,6 +1,8 @@
 """The suite's potentials at hand-computed states, and each task composes from its YAML (issue 16)."""
 
 import math
+import subprocess
+from pathlib import Path
 
 import numpy as np
 import pytest
@@ -207,3 +209,14 @@ def test_tuning_picks_the_best_seed_averaged_return():
     assert keys == ["algo.lr_actor", "algo.lr_critic"]
     best = scores.loc[scores["score"].idxmax()]
     assert (best["algo.lr_actor"], best["score"], best["seeds"]) == (1e-3, 3.0, 2)  # pbrs never counts
+
+
+@pytest.mark.parametrize("argument", ["--with-sb3-default", "extra"])
+def test_suite_script_rejects_an_unknown_argument_before_any_work(tmp_path, argument):
+    script = Path(__file__).resolve().parents[1] / "scripts" / "suite.sh"
+    result = subprocess.run(["bash", str(script), argument], capture_output=True, text=True,
+                            env={"PATH": "/usr/bin:/bin", "OUT": str(tmp_path / "suite")}, timeout=30)
+    assert result.returncode == 2
+    assert f"unknown argument '{argument}'" in result.stderr
+    assert "allowed: none, --with-sb3-defaults" in result.stderr
+    assert not (tmp_path / "suite").exists()  # nothing started
