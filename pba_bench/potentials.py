@@ -71,7 +71,7 @@ class Potential:
         return bool(getattr(self.fn, "vectorized", False))
 
     def _raw(self, obs, action, info):
-        kw = dict(self.kwargs)
+        kw = dict(self.kwargs) if self.kwargs else {}
         try:
             return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
         except Exception as exc:  # the user's function failed: say where, keep the cause chained
@@ -108,9 +108,8 @@ class Potential:
         if values.shape != (len(obs),):
             raise PotentialError(f"potential {self.label} (vectorized) returned shape {values.shape} for "
                                  f"{len(obs)} observations: it must return one value per observation")
-        bad = ~np.isfinite(values)
-        if bad.any():
-            i = int(np.flatnonzero(bad)[0])
+        if not np.isfinite(values).all():
+            i = int(np.flatnonzero(~np.isfinite(values))[0])
             raise PotentialError(f"potential {self.label} returned {values[i]} at obs={obs[i]!r}: it must be finite")
         return values
 

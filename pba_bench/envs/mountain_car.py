@@ -194,7 +194,11 @@ def make(env_cfg, render_mode: str | None = None) -> gym.Env:
 def scale_observation(obs: np.ndarray) -> np.ndarray:
     """Position [-1.2, 0.6] and velocity [-0.07, 0.07] mapped to about [-1, 1] (float64)."""
     obs = np.asarray(obs, np.float64)
-    return np.stack([(obs[..., 0] + 0.3) / 0.9, obs[..., 1] / MAX_SPEED], axis=-1)
+    out = np.empty(obs.shape)  # into one array, column by column: np.stack costs more than the arithmetic
+    np.add(obs[..., 0], 0.3, out=out[..., 0])
+    np.divide(out[..., 0], 0.9, out=out[..., 0])
+    np.divide(obs[..., 1], MAX_SPEED, out=out[..., 1])
+    return out
 
 
 class MotionStats(NoStats):
@@ -208,8 +212,8 @@ class MotionStats(NoStats):
         self.max_pos, self.abs_a = np.full(n, -np.inf), np.zeros(n)
 
     def step(self, obs2, action, active):
-        self.max_pos = np.where(active, np.maximum(self.max_pos, obs2[:, 0]), self.max_pos)
-        self.abs_a += np.where(active, np.abs(np.asarray(action).reshape(self.n)), 0.0)
+        np.maximum(self.max_pos, obs2[:, 0], out=self.max_pos, where=active)
+        np.add(self.abs_a, np.abs(np.asarray(action).reshape(self.n)), out=self.abs_a, where=active)
 
     def end(self, i, length):
         out = (float(self.max_pos[i]), self.abs_a[i] / length)

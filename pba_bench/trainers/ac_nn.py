@@ -443,12 +443,14 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     action = draw(x, everyone, policy_acts)
     cached = np.ones(n, dtype=bool)  # policy_acts[i] is the policy at agent i's s, with today's parameters
     phi_prev = np.zeros(n)
+    infos = None if envs.infos is None else list(envs.infos)
+    phi_s = _evaluate(state_groups, active, obs, None, infos)
     steps = 0
     b1, b2, eps_adam = 0.9, 0.999, 1e-8
+    adam_constants = dt(1 - b1), dt(b2), dt(1 - b2), dt(eps_adam)
 
     while active.any():
         env_action = env_actions(action)
-        infos = None if envs.infos is None else list(envs.infos)
         obs2, reward, term, trunc = envs.step(env_action, active)
         infos2 = None if envs.infos is None else list(envs.infos)
         x2 = encode(obs2)
@@ -459,7 +461,6 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         alive = active & ~ends
         seen_action = head.for_potentials(env_action)
         seen_next = head.for_potentials(env_actions(next_action))
-        phi_s = _evaluate(state_groups, active, obs, None, infos)
         phi_next = _evaluate(state_groups, alive, obs2, None, infos2)
         phi_sa = _evaluate(action_groups, active, obs, seen_action, infos)
         phi_next_sa = _evaluate(action_groups, alive & ahead, obs2, seen_next, infos2)
@@ -467,8 +468,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         diverged[:] = False
         fused.update(params, layout,
                      fused.Transition(x, x2, action, reward, ends, phi_s, phi_next, phi_sa, phi_next_sa, phi_prev),
-                     agents, fused.AdamStep(dt(1 - b1), dt(b2), dt(1 - b2), dt(eps_adam), dt(1 / (1 - b1 ** steps)),
-                                            dt(math.sqrt(1 - b2 ** steps))),
+                     agents, fused.AdamStep(*adam_constants, dt(1 / (1 - b1 ** steps)), dt(math.sqrt(1 - b2 ** steps))),
                      fused.Scratch(acts, acts2, policy_acts, cached, g, spare, grad), shaped, diverged, diag)
         if diverged.any():
             book.diverge(diverged, envs.elapsed)
@@ -476,7 +476,13 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         book.accumulate(reward, shaped, obs2, env_action, diag if recording else None)
         restarted = book.end_episodes(term, trunc, envs.elapsed, evaluate)
         obs = envs.observe()
+        infos = None if envs.infos is None else list(envs.infos)
         x = encode(obs)
+        # phi(s) of the next step: phi(s') where the episode goes on; an agent whose env was reset
+        # has a new s (its s' was terminal, or the last state before a time limit)
+        phi_s = phi_next
+        if state_groups and restarted.any():
+            phi_s = np.where(restarted, _evaluate(state_groups, restarted, obs, None, infos), phi_next)
         post = active & (~ahead | restarted)
         action = np.where(post[:, None], draw(x, np.flatnonzero(post), policy_acts), next_action)  # after the update
         cached = post  # look-ahead's a' was drawn before the update: its activations are stale

@@ -76,8 +76,8 @@ class Lockstep:
                    diag: np.ndarray | None = None) -> None:
         """Add a step's env and shaped rewards (and diagnostics, one row per agent) of the active
         agents; the env's own columns see the step."""
-        self.ep_ret += np.where(self.active, reward, 0.0)
-        self.ep_shaped += np.where(self.active, shaped, 0.0)
+        np.add(self.ep_ret, reward, out=self.ep_ret, where=self.active)
+        np.add(self.ep_shaped, shaped, out=self.ep_shaped, where=self.active)
         if diag is not None:
             self.diag_sums += np.where(self.active[:, None], diag, 0.0)
         self.stats.step(obs2, env_action, self.active)

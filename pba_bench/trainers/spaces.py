@@ -71,7 +71,7 @@ class ActionHead:
         """What the env runs for policy samples (k, n) or (k,): clipped to the bounds, the env's dtype."""
         if self.kind == "categorical":
             return np.asarray(sample, np.int64)
-        return np.clip(np.asarray(sample, np.float64), self.low, self.high).astype(self.dtype)
+        return np.asarray(sample, np.float64).clip(self.low, self.high).astype(self.dtype)
 
     def for_potentials(self, env_actions: np.ndarray) -> np.ndarray:
         """Env actions as potentials see them: ints, or the clipped Box actions in float64."""
