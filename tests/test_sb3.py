@@ -53,3 +53,16 @@ def test_cli_sweep_of_sb3_runs_reaches_the_report(tmp_path):
     assert proc.returncode == 0, proc.stderr
     table = pd.read_csv(tmp_path / "outputs/sweeps/sb3/convergence_table.csv")
     assert sorted(table["scheme.name"]) == ["back", "none"]
+
+
+@pytest.mark.parametrize("verbose", [0, 1])
+def test_a_run_leaves_no_logger_folder_and_keeps_sb3s_table_with_verbose(tmp_path, monkeypatch, capsys, verbose):
+    # SB3's own logger would make an empty tempdir/SB3-<time> folder at every learn()
+    import tempfile
+
+    monkeypatch.delenv("SB3_LOGDIR", raising=False)
+    monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
+    algo = Sb3Config(hyperparams={"verbose": verbose, "n_steps": 1})  # A2C's table every 100 updates
+    sb3.train(PuddleJumpConfig(max_episode_steps=60), "back", algo, 3, 3)
+    assert not list(tmp_path.glob("SB3-*"))
+    assert ("time/" in capsys.readouterr().out) == bool(verbose)  # SB3's stdout table, as without our logger

@@ -12,6 +12,7 @@ the same columns as the env's own trainer, so the report treats these runs like 
 from __future__ import annotations
 
 import io
+import sys
 from collections.abc import Callable
 
 import numpy as np
@@ -80,6 +81,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     """
     import torch
     from stable_baselines3.common.callbacks import BaseCallback
+    from stable_baselines3.common.logger import HumanOutputFormat, Logger
 
     env, algo, seed, episodes, budget = run.env, run.algo, run.seed, run.episodes, run.max_env_steps
     recorders = [make_recorded_env(env, run.env_spec, run.scheme, algo.gamma) for _ in range(algo.n_envs)]
@@ -127,6 +129,9 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     try:
         model = cls(algo.policy, vec, gamma=algo.gamma, seed=seed, device="cpu", **advice,
                     **zoo.constructor_kwargs(dict(algo.hyperparams)))
+        # SB3's default logger makes an empty /tmp/SB3-<time> folder at every learn(); this one writes
+        # only what that one shows (its stdout table with verbose >= 1), and no folder
+        model.set_logger(Logger(None, [HumanOutputFormat(sys.stdout)] if model.verbose >= 1 else []))
         total = budget if budget is not None else episodes * recorders[0].spec.max_episode_steps * algo.n_envs + 1
         model.learn(total_timesteps=total, callback=StopAtBudget())
         if budget is not None:
