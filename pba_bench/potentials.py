@@ -71,7 +71,7 @@ class Potential:
         return bool(getattr(self.fn, "vectorized", False))
 
     def _raw(self, obs, action, info):
-        kw = dict(self.kwargs) if self.kwargs else {}
+        kw = dict(self.kwargs)
         try:
             return self.fn(obs, info, **kw) if self.kind == "state" else self.fn(obs, action, info, **kw)
         except Exception as exc:  # the user's function failed: say where, keep the cause chained

@@ -2,6 +2,7 @@
 
 import subprocess
 import sys
+import tempfile
 
 import numpy as np
 import pandas as pd
@@ -58,8 +59,6 @@ def test_cli_sweep_of_sb3_runs_reaches_the_report(tmp_path):
 @pytest.mark.parametrize("verbose", [0, 1])
 def test_a_run_leaves_no_logger_folder_and_keeps_sb3s_table_with_verbose(tmp_path, monkeypatch, capsys, verbose):
     # SB3's own logger would make an empty tempdir/SB3-<time> folder at every learn()
-    import tempfile
-
     monkeypatch.delenv("SB3_LOGDIR", raising=False)
     monkeypatch.setattr(tempfile, "tempdir", str(tmp_path))
     algo = Sb3Config(hyperparams={"verbose": verbose, "n_steps": 1})  # A2C's table every 100 updates

@@ -433,6 +433,9 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     def env_actions(sampled: np.ndarray) -> np.ndarray:
         return head.env_actions(sampled if head.kind == "gaussian" else sampled[:, 0])
 
+    def current_infos() -> list[dict] | None:  # each agent's last info, as the potentials read them
+        return None if envs.infos is None else list(envs.infos)
+
     def evaluate(i: int) -> tuple:  # agent i's evaluation policy, with the parameters after this step's update
         return deterministic_policy(nets, i, encoders[i], head), head.for_env, lambda: nets.actor_critic(i)
 
@@ -443,7 +446,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     action = draw(x, everyone, policy_acts)
     cached = np.ones(n, dtype=bool)  # policy_acts[i] is the policy at agent i's s, with today's parameters
     phi_prev = np.zeros(n)
-    infos = None if envs.infos is None else list(envs.infos)
+    infos = current_infos()
     phi_s = _evaluate(state_groups, active, obs, None, infos)
     steps = 0
     b1, b2, eps_adam = 0.9, 0.999, 1e-8
@@ -452,7 +455,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     while active.any():
         env_action = env_actions(action)
         obs2, reward, term, trunc = envs.step(env_action, active)
-        infos2 = None if envs.infos is None else list(envs.infos)
+        infos2 = current_infos()
         x2 = encode(obs2)
         ends = term | (trunc & truncation_ends)  # where the TD target stops
         # Look-ahead: draw a' ~ pi(.|s') before the update; never where the target stops.
@@ -476,7 +479,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
         book.accumulate(reward, shaped, obs2, env_action, diag if recording else None)
         restarted = book.end_episodes(term, trunc, envs.elapsed, evaluate)
         obs = envs.observe()
-        infos = None if envs.infos is None else list(envs.infos)
+        infos = current_infos()
         x = encode(obs)
         # phi(s) of the next step: phi(s') where the episode goes on; an agent whose env was reset
         # has a new s (its s' was terminal, or the last state before a time limit)

@@ -79,7 +79,7 @@ class Lockstep:
         np.add(self.ep_ret, reward, out=self.ep_ret, where=self.active)
         np.add(self.ep_shaped, shaped, out=self.ep_shaped, where=self.active)
         if diag is not None:
-            self.diag_sums += np.where(self.active[:, None], diag, 0.0)
+            np.add(self.diag_sums, diag, out=self.diag_sums, where=self.active[:, None])
         self.stats.step(obs2, env_action, self.active)
 
     def end_episodes(self, term: np.ndarray, trunc: np.ndarray, elapsed: np.ndarray,
