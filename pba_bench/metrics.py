@@ -1,4 +1,5 @@
-"""Per-run summary statistics and the convergence test, from a run's curve alone."""
+"""Per-run summary statistics and the convergence test, from a run's curve alone; the one quantile rule
+for censored quantities (episodes or steps to converge over all seeds)."""
 
 from __future__ import annotations
 
@@ -38,6 +39,44 @@ def early_return(env_return: np.ndarray, n: int) -> float:
     """The early-learning measure every report uses: the mean env return over the first ``n``
     episodes (all of them when there are fewer)."""
     return float(np.asarray(env_return, dtype=float)[:n].mean())
+
+
+def censored(values) -> np.ndarray:
+    """Episodes (or steps) to converge as floats over all runs: a run that never converged (None or
+    NaN) is +inf, "more than its budget"."""
+    return np.array([np.inf if v is None or (isinstance(v, float) and np.isnan(v)) else float(v)
+                     for v in np.asarray(values, dtype=object).ravel()], dtype=float)
+
+
+QUANTILE_RULE = "Hyndman-Fan type 2 (the inverse empirical CDF, averaged at its steps) over all runs, never = +inf"
+
+
+def quantiles(values, qs) -> np.ndarray:
+    """``QUANTILE_RULE``: per q in ``qs``, with x_(1) <= ... <= x_(n) the sorted values (+inf for a
+    censored run) and j = n q: x_(ceil j) if j is not whole, else the mean of x_(j) and x_(j+1)
+    (x_(1) at q = 0, x_(n) at q = 1). A quantile touching a censored run is +inf, so no censored run
+    ever lies inside a finite quantile or interval. NaN for no values."""
+    x = np.sort(censored(values))
+    n = x.size
+    out = []
+    for q in np.atleast_1d(np.asarray(qs, float)):
+        if n == 0:
+            out.append(np.nan)
+            continue
+        j = n * q
+        whole = abs(j - round(j)) < 1e-9
+        if whole:
+            j = int(round(j))
+            lo, hi = x[max(j, 1) - 1], x[min(j + 1, n) - 1]
+            out.append(float((lo + hi) / 2))  # inf when either is censored
+        else:
+            out.append(float(x[int(np.ceil(j)) - 1]))
+    return np.array(out)
+
+
+def median(values) -> float:
+    """The median by ``QUANTILE_RULE``."""
+    return float(quantiles(values, [0.5])[0])
 
 
 def summarize(curve: dict[str, np.ndarray], convergence: dict, env_steps: int | None = None,

@@ -57,8 +57,27 @@ def test_convergence_table_by_hand(two_schemes):
     low, high = table.loc["back", ["mean_return_first_100_ci_low", "mean_return_first_100_ci_high"]]
     assert 40 <= low < 50 < high <= 60
     md = (two_schemes / "convergence_table.md").read_text()
-    assert "| back | 3 | 67 % (21–94 %) | 3 [1, 3] |" in md  # quartiles by the "lower" method
+    # Hyndman-Fan type 2 over all runs: the upper quartile of {1, 3, >3} is the censored run itself, so
+    # it reads "> 3" (the "lower" method gave 3 [1, 3], an interval that hid the censored run).
+    assert "| back | 3 | 67 % (21–94 %) | 3 [1, > 3] |" in md
     assert "| none | 3 | 33 % (6–79 %) | > 3 [2, > 3] |" in md
+    assert "all runs" in md and "never converged: > budget" in md  # the header says what is counted
+
+
+def test_quantile_rule_never_puts_a_censored_run_inside_a_finite_interval():
+    from pba_bench import metrics
+    # even n: the median averages the two middle runs; one of them censored -> inf, never a number
+    assert metrics.quantiles([10, 20, None, None], [0.25, 0.5, 0.75]).tolist() == [15.0, np.inf, np.inf]
+    assert metrics.quantiles([10, 20, 30, 40], [0.25, 0.5, 0.75]).tolist() == [15.0, 25.0, 35.0]
+    # odd n: an observed value; the SB3 case of the issue (3 of 10 never converged): Q75 is "> budget"
+    etc = [16, 16, 17, 17, 18, 21, 25, None, None, None]
+    q25, med, q75 = metrics.quantiles(etc, [0.25, 0.5, 0.75])
+    assert (q25, med, q75) == (17.0, 19.5, np.inf)
+    rng = np.random.default_rng(0)
+    for n in range(1, 12):  # against numpy's own type 2 where nothing is censored
+        x = rng.random(n)
+        assert np.allclose(metrics.quantiles(x, [0.1, 0.25, 0.5, 0.9]),
+                           np.percentile(x, [10, 25, 50, 90], method="averaged_inverted_cdf"))
 
 
 def test_runs_csv_and_curves_by_hand(two_schemes):

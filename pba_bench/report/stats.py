@@ -39,24 +39,27 @@ def bootstrap_mean_ci(values: np.ndarray, n_resamples: int = N_RESAMPLES) -> tup
     return float(res.confidence_interval.low), float(res.confidence_interval.high)
 
 
-def _lower_median(x, axis=-1):
-    return np.percentile(x, 50, axis=axis, method="lower")
+def _median(x, axis=-1):
+    # metrics.QUANTILE_RULE (Hyndman-Fan type 2, numpy's "averaged_inverted_cdf"), on finite stand-ins
+    return np.percentile(x, 50, axis=axis, method="averaged_inverted_cdf")
 
 
 def bootstrap_median_ci(values: np.ndarray, n_resamples: int = N_RESAMPLES) -> tuple[float, float]:
-    """95 % percentile-bootstrap CI of the lower median (a value of the sample, so "not reached",
-    inf, stays a possible answer); NaN for fewer than 2 values. Inf values are carried through the
-    bootstrap as one value above every finite one and read back as inf."""
+    """95 % percentile-bootstrap CI of the median by ``metrics.QUANTILE_RULE``; NaN for fewer than 2
+    values. Inf ("not reached") is carried through the bootstrap as one value above every finite one;
+    a bound above every finite value reads back as inf, so no interval that a censored run touches is
+    finite."""
     values = np.asarray(values, float)
     if values.size < 2:
         return np.nan, np.nan
     finite = values[np.isfinite(values)]
-    above = (finite.max() + 1.0) if finite.size else 1.0  # stands for inf: above every finite value
-    res = stats.bootstrap((np.where(np.isfinite(values), values, above),), _lower_median, vectorized=True,
+    top = finite.max() if finite.size else 0.0
+    above = top + 1.0  # stands for inf: above every finite value
+    res = stats.bootstrap((np.where(np.isfinite(values), values, above),), _median, vectorized=True,
                           confidence_level=CONFIDENCE, n_resamples=n_resamples, method="percentile",
                           rng=np.random.default_rng(SEED))
     low, high = float(res.confidence_interval.low), float(res.confidence_interval.high)
-    return (np.inf if low >= above else low), (np.inf if high >= above else high)
+    return (np.inf if low > top else low), (np.inf if high > top else high)
 
 
 def _diff(x, y, axis=-1):

@@ -124,7 +124,7 @@ def _threshold(g: pd.DataFrame, _: pd.DataFrame) -> dict:
     steps = g["env_steps_to_converge"].to_numpy(float)
     low, high = stats.bootstrap_median_ci(steps)
     return {"threshold": float(g["converge_threshold"].iloc[0]) if "converge_threshold" in g else np.nan,
-            "env_steps_to_threshold_median": float(np.percentile(steps, 50, method="lower")),
+            "env_steps_to_threshold_median": metrics.median(steps),
             "env_steps_to_threshold_ci_low": low, "env_steps_to_threshold_ci_high": high}
 
 
@@ -173,7 +173,7 @@ def _steps_ci(r) -> str:
 def markdown(out: pd.DataFrame) -> str:
     """The table as Markdown, one block of rows per env."""
     head = ["env", "algo", "scheme", "runs", "episodes (median env steps)", "converged (95 % Wilson CI)",
-            "median env steps to threshold (95 % CI)", "mean return, first quarter (95 % CI)", "final eval return (95 % CI)",
+            "median env steps to threshold, all runs (95 % CI)", "mean return, first quarter (95 % CI)", "final eval return (95 % CI)",
             "p vs none (BH-adjusted)"]
     lines = ["| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in out.iterrows():

@@ -8,6 +8,7 @@ from collections.abc import Callable
 import numpy as np
 import pandas as pd
 
+from pba_bench import metrics
 from pba_bench.report import stats
 
 
@@ -55,12 +56,10 @@ def converged_share(g: pd.DataFrame, _: pd.DataFrame) -> dict:
 
 
 def episodes_to_converge(g: pd.DataFrame, _: pd.DataFrame) -> dict:
-    """Median and quartiles of the episodes to converge (a run that never converged counts as
-    more than its episodes), and the group's episode budget."""
-    # Never converged = +inf; quartiles by the "lower" method are observed values, so one that
-    # lands on a never-converged run reads "> episodes" instead of interpolating with inf.
-    etc = g["episodes_to_converge"].astype(float).fillna(np.inf).to_numpy()
-    q25, med, q75 = np.percentile(etc, [25, 50, 75], method="lower")
+    """Median and quartiles of the episodes to converge over all the group's runs by
+    ``metrics.QUANTILE_RULE`` (a run that never converged is +inf: "> its episodes"), and the
+    group's episode budget."""
+    q25, med, q75 = metrics.quantiles(g["episodes_to_converge"].to_numpy(object), [0.25, 0.5, 0.75])
     return {"episodes_to_converge_median": med, "episodes_to_converge_q25": q25, "episodes_to_converge_q75": q75,
             "episodes": int(g["episodes"].max())}
 
@@ -93,9 +92,13 @@ def _episodes(value: float, episodes: int) -> str:
     return f"> {episodes}" if not np.isfinite(value) else f"{value:g}"
 
 
+# The column's header says what it is: every run counted, a non-converged one as "> budget".
+ETC_HEADER = "episodes to converge, all runs: median [IQR] (never converged: > budget; Hyndman-Fan type 2)"
+
+
 def convergence_markdown(table: pd.DataFrame, keys: list[str], title: str) -> str:
     """The convergence table as Markdown."""
-    head = [*keys, "runs", "converged (95 % Wilson CI)", "episodes to converge: median [IQR]",
+    head = [*keys, "runs", "converged (95 % Wilson CI)", ETC_HEADER,
             "mean return, first 100 episodes (95 % bootstrap CI)"]
     lines = [f"## {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table.iterrows():
