@@ -346,3 +346,19 @@ def lookback_gap_terms(model, theta: np.ndarray, phi_sa: np.ndarray, eps: float 
         critic[idx] = visits @ (f_of(plus) - f_of(minus)) / (2 * eps)
         last[idx] = (last_phi(plus) - last_phi(minus)) / (2 * eps)
     return critic, last
+
+
+def write_gap(folder, name: str, claim: str, gap: float, scale: float | None = None, **setup) -> dict:
+    """Write ``<folder>/<name>.json``: one exact check's measured ``gap`` (the largest absolute
+    difference the claim says is 0), the ``scale`` it is measured against (e.g. max |grad J|; its
+    ``relative_gap``) and the ``setup`` that reproduces it; returns the summary."""
+    import json
+    from pathlib import Path
+
+    summary = {"claim": claim, "gap": float(gap),
+               **({} if scale is None else {"scale": float(scale), "relative_gap": float(gap) / float(scale)}),
+               "setup": setup}
+    path = Path(folder) / f"{name}.json"
+    path.parent.mkdir(parents=True, exist_ok=True)
+    path.write_text(json.dumps(summary, indent=2) + "\n")
+    return summary

@@ -26,7 +26,7 @@ from scipy import stats as sps
 
 import study  # noqa: E402  (beside this script)
 from pba_bench import metrics
-from pba_bench.report import stats
+from pba_bench.report import stats, tables, verdict
 from pba_bench.report.collect import collect
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -110,31 +110,38 @@ def printout(out: Path) -> tuple[str, pd.DataFrame]:
              f"`setting=authors_code env=mountain_car scheme=back`, seeds {mine.seed.min()}-{mine.seed.max()} x 250 "
              "episodes, beside the notebook's 10 printed runs (look-back, 250 episodes each; "
              "`notebook_printout.csv`). Converged: the goal in >= 8 of the last 10 episodes from then on; "
-             "solved: gym's rule, a mean of 100 consecutive episodes >= 90.", "",
-             "| measure | notebook: mean (per run) | ours: mean (95 % CI) | two-sided Mann-Whitney U p | "
-             "ours: disjoint 10-seed means, min–max |", "|---|---|---|---|---|"]
-    for key, label in [("goal_episodes", "goal episodes of 250"), ("first100", "mean return, first 100 episodes"),
-                       ("episodes_to_converge", "episodes to converge (median; never = 250+)"),
-                       ("last_return", "last episode's return")]:
+             "solved: gym's rule, a mean of 100 consecutive episodes >= 90. Episodes to converge over all runs "
+             f"({metrics.QUANTILE_RULE}; never: > 250). Verdict per measure (`pba_bench.report.verdict`): the "
+             "notebook's value outside our 95 % interval: disagree; inside an interval at most 10 % of the "
+             "value wide: agree; inside a wider one: inconclusive. The printout: disagree if any measure does.", "",
+             "| measure | notebook: centre (per run) | ours: centre (95 % CI) | two-sided Mann-Whitney U p | "
+             "ours: disjoint 10-seed groups, min–max | verdict |", "|---|---|---|---|---|---|"]
+    said = []
+    for key, label in [("goal_episodes", "goal episodes of 250, mean"), ("first100", "mean return, first 100 episodes"),
+                       ("episodes_to_converge", "episodes to converge, all runs, median"),
+                       ("last_return", "last episode's return, mean")]:
         a = theirs[key].to_numpy(float)
         b = mine[key].to_numpy(float)
         if key == "episodes_to_converge":
+            centre_a, centre_b = metrics.median(a), metrics.median(b)
+            tens = np.array([metrics.median(t) for t in b[: len(b) // 10 * 10].reshape(-1, 10)])
+            lo, hi = stats.bootstrap_median_ci(metrics.censored(b))
             a, b = np.nan_to_num(a, nan=251.0), np.nan_to_num(b, nan=251.0)  # never: after the budget, for ranks
-            centre_a, centre_b = np.median(a), np.median(b)
-            tens = np.median(b[: len(b) // 10 * 10].reshape(-1, 10), axis=1)
-            ci = ""
         else:
             centre_a, centre_b = a.mean(), b.mean()
             tens = b[: len(b) // 10 * 10].reshape(-1, 10).mean(axis=1)
             lo, hi = stats.bootstrap_mean_ci(b)
-            ci = f" ({lo:.1f}, {hi:.1f})"
+        ci = f" ({tables.episodes_text(lo, 250) if key == 'episodes_to_converge' else f'{lo:.1f}'}, " \
+             f"{tables.episodes_text(hi, 250) if key == 'episodes_to_converge' else f'{hi:.1f}'})"
+        said.append(verdict.verdict(centre_a, lo, hi, verdict.RETURN_MARGIN_SHARE * abs(centre_a)))
         p = sps.mannwhitneyu(a, b, alternative="two-sided").pvalue
         each = ", ".join(f"{v:.0f}" if key in ("goal_episodes", "episodes_to_converge") else f"{v:.1f}" for v in a)
         lines.append(f"| {label} | {centre_a:.1f} ({each}) "
-                     f"| {centre_b:.1f}{ci} | {p:.3f} | {tens.min():.1f}–{tens.max():.1f} |")
+                     f"| {centre_b:.1f}{ci} | {p:.3f} | {tens.min():.1f}–{tens.max():.1f} | {said[-1]} |")
     for key, label in [("solved", "solved (gym's rule)"), ("converged", "converged (our rule)")]:
         lines.append(f"| {label} | {int(theirs[key].sum())} of {len(theirs)} | {int(mine[key].sum())} of {len(mine)} "
-                     f"| — | — |")
+                     f"| — | — | — |")
+    lines += ["", f"Verdict on the printout: **{verdict.combined(said)}**."]
     goal_share = 100 * mine.goal_episodes.sum() / (250 * len(mine))
     lines += ["", f"All episodes: the notebook reached the goal in {100 * theirs.goal_episodes.sum() / 2500:.1f} % "
               f"of its 2,500, ours in {goal_share:.1f} % of {250 * len(mine):,}.", ""]
@@ -152,23 +159,30 @@ def table1(out: Path) -> tuple[str, pd.DataFrame]:
             rows.append({"setting": label, "scheme": scheme, "runs": n, "converged_pct": 100 * conv / n,
                          "converged_ci_low": 100 * clo, "converged_ci_high": 100 * chi,
                          "solved_pct": 100 * solved / n, "solved_ci_low": 100 * slo, "solved_ci_high": 100 * shi,
-                         "episodes_to_converge_median": g.episodes_to_converge.median(),
-                         "first100": g.first100.mean()})
+                         **dict(zip(("episodes_to_converge_q25", "episodes_to_converge_median",
+                                     "episodes_to_converge_q75"), metrics.quantiles(g.episodes_to_converge, [.25, .5, .75]))),
+                         "first100": g.first100.mean(),
+                         "verdict": verdict.verdict(PAPER[scheme], 100 * clo, 100 * chi, verdict.SHARE_MARGIN_POINTS)})
     table = pd.DataFrame(rows)
     lines = ["# Table 1 under the authors' settings", "",
              "Mountain car, 250 episodes; converged: the goal in >= 8 of the last 10 episodes from then on; "
              "solved: gym's rule (a mean of 100 consecutive episodes >= 90). `paper_text`: "
-             "`outputs/paper/mountain_car`; `authors_code`: `table1/` here (95 % Wilson intervals).", "",
-             "| scheme | paper (10 runs) | `paper_text`: converged | `authors_code`: converged | "
-             "`authors_code`: solved | `authors_code`: median episodes to converge | `authors_code`: first-100 return |",
-             "|---|---|---|---|---|---|---|"]
+             "`outputs/paper/mountain_car`; `authors_code`: `table1/` here (95 % Wilson intervals). Episodes to "
+             f"converge over all seeds ({metrics.QUANTILE_RULE}; never: > 250). Verdict "
+             "(`pba_bench.report.verdict`): the paper's share outside our interval: disagree; inside one at most "
+             f"{verdict.SHARE_MARGIN_POINTS:g} points wide: agree; inside a wider one: inconclusive.", "",
+             "| scheme | paper (10 runs) | `paper_text`: converged | verdict | `authors_code`: converged | verdict | "
+             "`authors_code`: solved | `authors_code`: episodes to converge, all seeds: median [IQR] | "
+             "`authors_code`: first-100 return |",
+             "|---|---|---|---|---|---|---|---|---|"]
     t = table.set_index(["setting", "scheme"])
     for scheme in ("none", "pbrs", "ahead", "back"):
         p, a = t.loc[("paper_text", scheme)], t.loc[("authors_code", scheme)]
-        med = "—" if np.isnan(a.episodes_to_converge_median) else f"{a.episodes_to_converge_median:g}"
+        med = (f"{tables.episodes_text(a.episodes_to_converge_median, 250)} [{tables.episodes_text(a.episodes_to_converge_q25, 250)}, "
+               f"{tables.episodes_text(a.episodes_to_converge_q75, 250)}]")
         lines.append(f"| {scheme} | {PAPER[scheme]} % | {p.converged_pct:.0f} % of {p.runs:.0f} "
-                     f"({p.converged_ci_low:.0f}–{p.converged_ci_high:.0f}) | {a.converged_pct:.0f} % of {a.runs:.0f} "
-                     f"({a.converged_ci_low:.0f}–{a.converged_ci_high:.0f}) | {a.solved_pct:.0f} % "
+                     f"({p.converged_ci_low:.0f}–{p.converged_ci_high:.0f}) | {p.verdict} | {a.converged_pct:.0f} % of {a.runs:.0f} "
+                     f"({a.converged_ci_low:.0f}–{a.converged_ci_high:.0f}) | {a.verdict} | {a.solved_pct:.0f} % "
                      f"({a.solved_ci_low:.0f}–{a.solved_ci_high:.0f}) | {med} | {a.first100:.1f} |")
     return "\n".join(lines) + "\n", table
 
@@ -190,23 +204,27 @@ def ablation(out: Path, base_folder: Path, cells: dict[str, tuple[str, str]], ti
                          "d_converged_pct": 100 * d["diff"], "d_ci_low": 100 * d["ci_low"],
                          "d_ci_high": 100 * d["ci_high"], "p_value": d["p_value"],
                          "solved_pct": 100 * c.solved.mean(), "baseline_solved_pct": 100 * b.solved.mean(),
-                         "episodes_to_converge_median": c.episodes_to_converge.median(),
-                         "baseline_episodes_to_converge_median": b.episodes_to_converge.median(),
+                         "episodes_to_converge_median": metrics.median(c.episodes_to_converge),
+                         "baseline_episodes_to_converge_median": metrics.median(b.episodes_to_converge),
                          "first100": c.first100.mean(), "baseline_first100": b.first100.mean()})
     table = pd.DataFrame(rows)
+    table["p_bh"] = verdict.bh(table.p_value)  # every test of this table at once
     lines = [f"# {title}", "",
              f"Mountain car, 250 episodes; the baseline is {baseline} at the same seeds. Converged: our "
-             "rule; Δ with a 95 % bootstrap CI and a two-sided permutation p. A Δ whose interval holds 0 "
-             "cannot be told from noise.", "",
-             "| switched | scheme | seeds | converged | Δ converged (95 % CI) | p | solved (gym) | "
-             "median episodes to converge (baseline's) | first-100 return (baseline's) |",
-             "|---|---|---|---|---|---|---|---|---|"]
+             "rule; Δ with a 95 % bootstrap CI and a two-sided permutation p, Benjamini-Hochberg-adjusted over "
+             f"the table's {int(table.p_value.notna().sum())} tests; bold where the adjusted p < {verdict.SIGNIFICANT}. "
+             "A Δ whose interval holds 0 cannot be told from noise. Episodes to converge over all seeds "
+             f"({metrics.QUANTILE_RULE}; never: > 250).", "",
+             "| switched | scheme | seeds | converged | Δ converged (95 % CI) | p | p (BH) | solved (gym) | "
+             "episodes to converge, all seeds: median (baseline's) | first-100 return (baseline's) |",
+             "|---|---|---|---|---|---|---|---|---|---|"]
     for _, r in table.iterrows():
-        med = "—" if np.isnan(r.episodes_to_converge_median) else f"{r.episodes_to_converge_median:g}"
-        bmed = "—" if np.isnan(r.baseline_episodes_to_converge_median) else f"{r.baseline_episodes_to_converge_median:g}"
+        med, bmed = (tables.episodes_text(v, 250) for v in (r.episodes_to_converge_median,
+                                                             r.baseline_episodes_to_converge_median))
         ci = "" if np.isnan(r.d_ci_low) else f" ({r.d_ci_low:+.0f}, {r.d_ci_high:+.0f})"
-        lines.append(f"| {r.switched} | {r.scheme} | {r.seeds} | {r.converged_pct:.0f} % | {r.d_converged_pct:+.0f}{ci} "
-                     f"| {r.p_value:.3f} | {r.solved_pct:.0f} % | {med} ({bmed}) | {r.first100:.1f} ({r.baseline_first100:.1f}) |")
+        d = verdict.bold_if_significant(f"{r.d_converged_pct:+.0f}", r.p_bh)
+        lines.append(f"| {r.switched} | {r.scheme} | {r.seeds} | {r.converged_pct:.0f} % | {d}{ci} "
+                     f"| {r.p_value:.3f} | {r.p_bh:.3f} | {r.solved_pct:.0f} % | {med} ({bmed}) | {r.first100:.1f} ({r.baseline_first100:.1f}) |")
     return "\n".join(lines) + "\n", table
 
 

@@ -9,7 +9,7 @@ import numpy as np
 import pandas as pd
 
 from pba_bench import metrics
-from pba_bench.report import stats
+from pba_bench.report import stats, verdict
 
 
 def _label(keys: list[str], values) -> str:
@@ -88,7 +88,8 @@ def convergence_table(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     return build(runs, keys, [runs_count, converged, episodes_to_converge, EARLY_RETURN])
 
 
-def _episodes(value: float, episodes: int) -> str:
+def episodes_text(value: float, episodes: int) -> str:
+    """An episode count as a table shows it: "> episodes" for a censored (+inf) one."""
     return f"> {episodes}" if not np.isfinite(value) else f"{value:g}"
 
 
@@ -104,8 +105,8 @@ def convergence_markdown(table: pd.DataFrame, keys: list[str], title: str) -> st
     for _, r in table.iterrows():
         conv = (f"{r.converged_pct:.0f} % ({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f} %)"
                 if np.isfinite(r.converged_pct) else "n/a (the env has no threshold)")
-        etc = (f"{_episodes(r.episodes_to_converge_median, r.episodes)} "
-               f"[{_episodes(r.episodes_to_converge_q25, r.episodes)}, {_episodes(r.episodes_to_converge_q75, r.episodes)}]")
+        etc = (f"{episodes_text(r.episodes_to_converge_median, r.episodes)} "
+               f"[{episodes_text(r.episodes_to_converge_q25, r.episodes)}, {episodes_text(r.episodes_to_converge_q75, r.episodes)}]")
         ret = f"{r.mean_return_first_100:.2f} ({r.mean_return_first_100_ci_low:.2f}, {r.mean_return_first_100_ci_high:.2f})"
         lines.append("| " + " | ".join([*(str(r[k]) for k in keys), str(r.runs), conv, etc, ret]) + " |")
     return "\n".join(lines) + "\n"
@@ -116,7 +117,8 @@ COMPARED = ("mean_return_first_100", "success_rate_last_50")
 
 def comparisons(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
     """Each scheme against ``none`` within every group of the other keys: difference of means of
-    each compared metric, its bootstrap 95 % CI and a permutation-test p-value."""
+    each compared metric, its bootstrap 95 % CI, a permutation-test p-value and that p adjusted over
+    every test of the table at once (Benjamini-Hochberg, ``p_value_bh``)."""
     if "scheme.name" not in runs or "none" not in set(runs["scheme.name"]):
         return pd.DataFrame()
     others = [k for k in keys if k != "scheme.name"]
@@ -128,7 +130,10 @@ def comparisons(runs: pd.DataFrame, keys: list[str]) -> pd.DataFrame:
                 rows.append({**dict(zip(others, values if isinstance(values, tuple) else (values,))),
                              "scheme": scheme, "metric": metric, "runs": len(s), "runs_none": len(base),
                              **stats.compare_means(s[metric].to_numpy(float), base[metric].to_numpy(float))})
-    return pd.DataFrame(rows)
+    out = pd.DataFrame(rows)
+    if not out.empty:
+        out["p_value_bh"] = verdict.bh(out["p_value"])
+    return out
 
 
 def comparisons_markdown(table: pd.DataFrame, keys: list[str], title: str) -> str:
@@ -137,9 +142,10 @@ def comparisons_markdown(table: pd.DataFrame, keys: list[str], title: str) -> st
         return f"## {title}\n\nNo `scheme=none` runs to compare against.\n"
     others = [k for k in keys if k != "scheme.name"]
     head = [*others, "scheme", "metric", "runs (scheme / none)", "difference of means vs none (95 % bootstrap CI)",
-            "permutation p"]
+            "permutation p", f"p, BH-adjusted over the table's {int(table['p_value'].notna().sum())} tests"]
     lines = [f"## {title}", "", "| " + " | ".join(head) + " |", "|" + "---|" * len(head)]
     for _, r in table.iterrows():
         lines.append("| " + " | ".join([*(str(r[k]) for k in others), r.scheme, r.metric, f"{r.runs} / {r.runs_none}",
-                                        f"{r['diff']:+.3f} ({r.ci_low:+.3f}, {r.ci_high:+.3f})", f"{r.p_value:.4f}"]) + " |")
+                                        verdict.bold_if_significant(f"{r['diff']:+.3f}", r.p_value_bh) + f" ({r.ci_low:+.3f}, {r.ci_high:+.3f})",
+                                        f"{r.p_value:.4f}", f"{r.p_value_bh:.4f}"]) + " |")
     return "\n".join(lines) + "\n"

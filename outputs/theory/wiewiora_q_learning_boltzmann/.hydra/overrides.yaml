@@ -1,0 +1,5 @@
+- experiment=wiewiora_equivalence
+- env.alias=false
+- seed=5
+- algo=q_learning
+- algo.exploration=boltzmann

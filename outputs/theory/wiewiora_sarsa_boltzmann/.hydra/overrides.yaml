@@ -1,0 +1,5 @@
+- experiment=wiewiora_equivalence
+- env.alias=false
+- seed=5
+- algo=sarsa
+- algo.exploration=boltzmann
