@@ -27,7 +27,7 @@ import pandas as pd  # noqa: E402
 
 import study  # noqa: E402  (beside this script)
 from pba_bench import packed  # noqa: E402
-from pba_bench.report import stats, tables  # noqa: E402
+from pba_bench.report import stats, tables, verdict  # noqa: E402
 from pba_bench.report.collect import collect  # noqa: E402
 
 ROOT = Path(__file__).resolve().parents[1]
@@ -103,9 +103,14 @@ def effects(runs: pd.DataFrame) -> pd.DataFrame:
             ret = stats.compare_means(c.mean_return_first_100, base.mean_return_first_100)
             rows.append({"start": start, "switched": c.switched.iloc[0], "scheme": scheme,
                          "d_converged_pct": 100 * conv["diff"], "d_converged_ci_low": 100 * conv["ci_low"],
-                         "d_converged_ci_high": 100 * conv["ci_high"], "d_first100": ret["diff"],
-                         "d_first100_ci_low": ret["ci_low"], "d_first100_ci_high": ret["ci_high"]})
-    return pd.DataFrame(rows)
+                         "d_converged_ci_high": 100 * conv["ci_high"], "d_converged_p": conv["p_value"],
+                         "d_first100": ret["diff"], "d_first100_ci_low": ret["ci_low"],
+                         "d_first100_ci_high": ret["ci_high"], "d_first100_p": ret["p_value"]})
+    out = pd.DataFrame(rows)
+    # every test of the table adjusted at once (Benjamini-Hochberg): a bold cell is a finding
+    adjusted = verdict.bh(np.r_[out.d_converged_p.to_numpy(float), out.d_first100_p.to_numpy(float)])
+    out["d_converged_p_bh"], out["d_first100_p_bh"] = adjusted[: len(out)], adjusted[len(out):]
+    return out
 
 
 def top_two(effect: pd.DataFrame) -> list[str]:
@@ -127,19 +132,24 @@ def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
              "each difference is switched to the authors' value; from `authors_code` each is switched back;",
              "`lr_actor_only` and `lr_critic_only` switch one half of `learning_rates` alone.",
              "Converged: the trailing-10 mean return stays >= 0.95 J* (J* of each cell's own env) to the end.",
-             "", "| start | switched | scheme | converged (95 % Wilson CI) | Δ converged vs start (95 % CI) |"
-             " episodes to converge: median | first-100 return (95 % CI) | Δ first-100 vs start (95 % CI) |",
+             "Each Δ: 95 % bootstrap CI and two-sided permutation p, Benjamini-Hochberg-adjusted over all "
+             f"{2 * len(effect)} tests of this table; bold where the adjusted p < {verdict.SIGNIFICANT}.",
+             "", "| start | switched | scheme | converged (95 % Wilson CI) | Δ converged vs start (95 % CI; BH p) |"
+             f" {tables.ETC_HEADER} | first-100 return (95 % CI) | Δ first-100 vs start (95 % CI; BH p) |",
              "|---|---|---|---|---|---|---|---|"]
     eff = effect.set_index(["start", "switched", "scheme"])
     for _, r in conv.iterrows():
         key = (r.start, r.switched, r["scheme.name"])
         if key in eff.index:
             e = eff.loc[key]
-            d_conv = f"{e.d_converged_pct:+.0f} ({e.d_converged_ci_low:+.0f}, {e.d_converged_ci_high:+.0f})"
-            d_ret = f"{e.d_first100:+.1f} ({e.d_first100_ci_low:+.1f}, {e.d_first100_ci_high:+.1f})"
+            d_conv = verdict.bold_if_significant(f"{e.d_converged_pct:+.0f}", e.d_converged_p_bh) + \
+                f" ({e.d_converged_ci_low:+.0f}, {e.d_converged_ci_high:+.0f}; p = {e.d_converged_p_bh:.3g})"
+            d_ret = verdict.bold_if_significant(f"{e.d_first100:+.1f}", e.d_first100_p_bh) + \
+                f" ({e.d_first100_ci_low:+.1f}, {e.d_first100_ci_high:+.1f}; p = {e.d_first100_p_bh:.3g})"
         else:
             d_conv = d_ret = "—"
-        med = "> 300" if not np.isfinite(r.episodes_to_converge_median) else f"{r.episodes_to_converge_median:g}"
+        med = " ".join([tables.episodes_text(r.episodes_to_converge_median, r.episodes), "[" + ", ".join(
+            tables.episodes_text(r[f"episodes_to_converge_{q}"], r.episodes) for q in ("q25", "q75")) + "]"])
         lines.append(f"| {r.start} | {r.switched} | {r['scheme.name']} | {r.converged_pct:.0f} % "
                      f"({r.converged_ci_low_pct:.0f}–{r.converged_ci_high_pct:.0f} %) | {d_conv} | {med} | "
                      f"{r.mean_return_first_100:.1f} ({r.mean_return_first_100_ci_low:.1f}, "
@@ -152,12 +162,22 @@ def ablation_markdown(runs: pd.DataFrame, effect: pd.DataFrame) -> str:
     return "\n".join(lines) + "\n"
 
 
+PRINTED_MEAN = 973.894125  # the notebook's printed mean reward (look-back, 10 runs x 200 episodes)
+
+
 def printout_markdown(out: Path) -> str:
     col = collect([out / "printout"])
     runs = col.runs.sort_values("seed")
     means = np.array([col.curves[r]["env_return"].to_numpy(float).mean() for r in runs.run])
     tens = means[: len(means) // 10 * 10].reshape(-1, 10).mean(axis=1)  # seeds 0-9, 10-19, ...
     seeds = f"{runs.seed.min()}-{runs.seed.max()}"
+    low, high = stats.bootstrap_mean_ci(means)
+    margin = verdict.RETURN_MARGIN_SHARE * abs(PRINTED_MEAN)
+    said = verdict.verdict(PRINTED_MEAN, low, high, margin)
+    pd.DataFrame([{"measure": "mean reward, all episodes", "printed": PRINTED_MEAN, "ours": means.mean(),
+                   "ci_low": low, "ci_high": high, "runs": len(means), "ten_run_min": tens.min(),
+                   "ten_run_max": tens.max(), "margin": margin, "verdict": said}]).to_csv(
+        out / "printout_summary.csv", index=False)
     return "\n".join([
         "# The authors' printout, rerun",
         "",
@@ -165,7 +185,10 @@ def printout_markdown(out: Path) -> str:
         "cell (10 unseeded runs x 200 episodes, look-back) printed a mean reward over all episodes and runs",
         "of 973.894125.",
         "",
-        f"- mean over all {len(means)} runs x 200 episodes: **{means.mean():.2f}**",
+        f"- mean over all {len(means)} runs x 200 episodes: **{means.mean():.2f}** (95 % bootstrap CI over runs "
+        f"{low:.2f}–{high:.2f})",
+        f"- verdict (`pba_bench.report.verdict`: the printed value inside our 95 % interval, which is at most "
+        f"{margin:.1f} wide = 10 % of it): **{said}**",
         f"- the {len(tens)} means of 10 runs each (seeds 0-9, 10-19, ...): min {tens.min():.2f}, "
         f"median {np.median(tens):.2f}, max {tens.max():.2f}, standard deviation {tens.std(ddof=1):.2f}",
         f"- 10-run means: {', '.join(f'{t:.2f}' for t in tens)}",
@@ -178,7 +201,8 @@ def figure(out: Path, paper_pjump: Path) -> None:
     fig, axes = plt.subplots(2, 2, figsize=(13, 9))
     for row, (label, cell, pjump) in enumerate([("paper_text", "paper_text", paper_pjump),
                                                 ("authors_code", "authors_code", out / "pjump_authors_code")]):
-        bands = pd.read_csv(out / "ablation" / cell / "curves.csv")
+        with packed.readable(out / "ablation") as cells:  # packed (committed) or folders (being run)
+            bands = pd.read_csv(Path(cells) / cell / "curves.csv")
         ax = axes[row, 0]
         for group, b in bands.groupby("group", sort=False):
             line, = ax.plot(b.episode, b.mean_env_return, label=group, lw=1.2)

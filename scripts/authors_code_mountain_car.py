@@ -116,7 +116,7 @@ def printout(out: Path) -> tuple[str, pd.DataFrame]:
              "value wide: agree; inside a wider one: inconclusive. The printout: disagree if any measure does.", "",
              "| measure | notebook: centre (per run) | ours: centre (95 % CI) | two-sided Mann-Whitney U p | "
              "ours: disjoint 10-seed groups, min–max | verdict |", "|---|---|---|---|---|---|"]
-    said = []
+    said, summary = [], []
     for key, label in [("goal_episodes", "goal episodes of 250, mean"), ("first100", "mean return, first 100 episodes"),
                        ("episodes_to_converge", "episodes to converge, all runs, median"),
                        ("last_return", "last episode's return, mean")]:
@@ -134,7 +134,11 @@ def printout(out: Path) -> tuple[str, pd.DataFrame]:
         ci = f" ({tables.episodes_text(lo, 250) if key == 'episodes_to_converge' else f'{lo:.1f}'}, " \
              f"{tables.episodes_text(hi, 250) if key == 'episodes_to_converge' else f'{hi:.1f}'})"
         said.append(verdict.verdict(centre_a, lo, hi, verdict.RETURN_MARGIN_SHARE * abs(centre_a)))
+        summary.append({"measure": key, "printed": centre_a, "ours": centre_b, "ci_low": lo, "ci_high": hi,
+                        "mann_whitney_p": None, "ten_seed_min": tens.min(), "ten_seed_max": tens.max(),
+                        "margin": verdict.RETURN_MARGIN_SHARE * abs(centre_a), "verdict": said[-1]})
         p = sps.mannwhitneyu(a, b, alternative="two-sided").pvalue
+        summary[-1]["mann_whitney_p"] = p
         each = ", ".join(f"{v:.0f}" if key in ("goal_episodes", "episodes_to_converge") else f"{v:.1f}" for v in a)
         lines.append(f"| {label} | {centre_a:.1f} ({each}) "
                      f"| {centre_b:.1f}{ci} | {p:.3f} | {tens.min():.1f}–{tens.max():.1f} | {said[-1]} |")
@@ -142,6 +146,10 @@ def printout(out: Path) -> tuple[str, pd.DataFrame]:
         lines.append(f"| {label} | {int(theirs[key].sum())} of {len(theirs)} | {int(mine[key].sum())} of {len(mine)} "
                      f"| — | — | — |")
     lines += ["", f"Verdict on the printout: **{verdict.combined(said)}**."]
+    goal_share = 100 * mine.goal_episodes.sum() / (250 * len(mine))
+    summary.append({"measure": "goal_share_pct", "printed": 100 * theirs.goal_episodes.sum() / 2500,
+                    "ours": goal_share, "verdict": verdict.combined(said)})
+    pd.DataFrame(summary).to_csv(out / "printout_summary.csv", index=False)
     goal_share = 100 * mine.goal_episodes.sum() / (250 * len(mine))
     lines += ["", f"All episodes: the notebook reached the goal in {100 * theirs.goal_episodes.sum() / 2500:.1f} % "
               f"of its 2,500, ours in {goal_share:.1f} % of {250 * len(mine):,}.", ""]
