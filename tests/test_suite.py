@@ -220,3 +220,24 @@ def test_suite_script_rejects_an_unknown_argument_before_any_work(tmp_path, argu
     assert f"unknown argument '{argument}'" in result.stderr
     assert "allowed: none, --with-sb3-defaults" in result.stderr
     assert not (tmp_path / "suite").exists()  # nothing started
+
+
+ROOT = Path(__file__).resolve().parents[1]
+SB3_DEFAULTS_SWEEPS = [ROOT / "outputs/suite" / t / "sb3" for t in ("cartpole", "acrobot", "mountain_car_v0")]
+
+
+@pytest.mark.parametrize("sweep", SB3_DEFAULTS_SWEEPS, ids=lambda p: p.parent.name)
+def test_the_untuned_sb3_runs_promise_reruns_on_the_cpu_that_made_them(sweep):
+    """Their records carry no cpu; the MANIFEST they were made under (the sweep's own, historic one)
+    names the Intel Xeon, not the AMD EPYC of the suite's later MANIFEST."""
+    from pba_bench import build, machine, packed, rerun
+    from pba_bench.report.collect import run_dirs
+
+    assert machine.manifest_cpu(ROOT / "outputs/suite") == "AMD EPYC"  # the extension's machine
+    with packed.readable(sweep) as folder:
+        runs = run_dirs(Path(folder))
+        assert len(runs) == 30
+        for run in runs:
+            _, record = build.read_recorded_data(run / "config.yaml")
+            assert "cpu" not in record
+            assert rerun.made_on(sweep / run.relative_to(folder), record) == "Intel(R) Xeon(R) Processor"
