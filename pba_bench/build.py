@@ -21,7 +21,7 @@ from typing import Any
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import __version__, config, files, machine, potentials
+from pba_bench import __version__, config, files, machine, potentials, tasks
 from pba_bench.config import require
 from pba_bench.envs import registry
 from pba_bench.errors import ConfigError, DamagedRunError
@@ -199,12 +199,13 @@ def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
     env = env_spec.schema(**cfg.env)
     check_spaces(cfg.algo.name, env)
     algos.validate(cfg)
-    require(cfg.task != "exact" or env_spec.exact_analysis is not None, "env", env.name,
-            f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment=exact")
-    for task in ("soft_q_equivalence", "wiewiora_equivalence"):
-        require(cfg.task != task or (env_spec.tabular_model and env_spec.tabular_model(env)), "env",
-                registry.describe(env), "an env with a compiled tabular model (the gridworld, FrozenLake, CliffWalking, "
-                f"Taxi, an env with an outcome_model) for experiment={task}")
+    for need in tasks.spec(cfg.task).needs:  # what the experiment needs of the env
+        if need == "exact_analysis":
+            require(env_spec.exact_analysis is not None, "env", env.name,
+                    f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment={cfg.task}")
+        elif not (env_spec.tabular_model and env_spec.tabular_model(env)):
+            raise ConfigError(f"{registry.describe(env)} is not allowed: {tasks.NEED_TEXT[need]} for "
+                              f"experiment={cfg.task}")
     env, scheme, algo = to_objects(cfg)
     require(cfg.scheme.lookback_start == "zero" or env_spec.first_advice_action is not None, "scheme.lookback_start",
             cfg.scheme.lookback_start, f"zero for {registry.describe(env)} (start_up is the gridworld's phi(start, up))")

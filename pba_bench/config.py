@@ -18,6 +18,7 @@ from typing import Any
 
 from omegaconf import MISSING, DictConfig, ListConfig, OmegaConf
 
+from pba_bench import tasks
 from pba_bench.errors import ConfigError
 
 
@@ -46,38 +47,6 @@ class SchemeConfig:
     advice_lr: float = 0.1
     acts_on: str = "q"
     xi_episodes: int = 100
-
-
-@dataclass
-class AcTabularConfig:
-    name: str = "ac_tabular"
-    lr_actor: float = 0.2
-    lr_critic: float = 0.001
-    gamma: float = 1.0
-    actor_update: str = "softmax"  # softmax (the policy gradient of every action) | taken_action
-
-
-@dataclass
-class SoftQConfig:
-    name: str = "soft_q"
-    alpha: float = 1.0  # temperature
-    gamma: float = 0.99  # < 1: with gamma = 1 the entropy bonus makes soft values unbounded
-    lr: float = 0.1  # lambda in eq. 11
-    q_init: str = "zero"  # zero | potential (Q0 + phi(s), Prop. 2)
-
-
-@dataclass
-class TdControlConfig:
-    """Tabular Q-learning and SARSA (``algo=q_learning`` / ``algo=sarsa``; trainers/td_control.py)."""
-
-    name: str = "q_learning"  # q_learning | sarsa
-    lr: float = 0.1  # alpha
-    gamma: float = 0.99
-    exploration: str = "epsilon_greedy"  # epsilon_greedy | boltzmann
-    epsilon: float = 0.1  # epsilon of the first episode
-    epsilon_final: float = 0.0  # epsilon of episode k of E: epsilon + (epsilon_final - epsilon) * k / E
-    temperature: float = 1.0  # boltzmann: pi(a|o) proportional to exp(value / temperature)
-    q_init: str = "zero"  # zero | potential (Q0 = Phi(s)) | action_potential (Q0 = phi(s, a))
 
 
 @dataclass
@@ -131,7 +100,6 @@ class ExternalConfig:
     gamma: float = 0.99  # the shaping wrappers' discount, handed to the learner too
     hyperparams: dict[str, Any] = field(default_factory=dict)  # the learner's keyword arguments
 
-TASKS = ("train", "soft_q_equivalence", "wiewiora_equivalence", "exact")
 SETTINGS = ("paper_text", "authors_code")  # conf/setting/*.yaml
 # setting=authors_code: env -> the algo the authors' notebook for it trains (conf/setting/authors_code/<env>.yaml)
 AUTHORS_CODE = {"puddle_jump": "ac_tabular", "mountain_car": "ac_nn"}
@@ -142,10 +110,7 @@ def authors_code_pairs() -> str:
     return " and ".join(f"env={env} algo={algo}" for env, algo in AUTHORS_CODE.items())
 BUDGETS = ("episodes", "zoo")  # budget: `episodes` episodes | the RL Zoo entry's n_timesteps (pba_bench.zoo)
 LOGGERS = ("none", "tensorboard")  # logger=: where per-episode scalars go besides the CSVs
-ACTOR_UPDATES = ("softmax", "taken_action")
 ACTS_ON = ("q", "q_plus_phi")  # scheme.acts_on: DPBA uncorrected | corrected
-EXPLORATIONS = ("epsilon_greedy", "boltzmann")  # algo.exploration of q_learning and sarsa
-Q_INITS = ("zero", "potential", "action_potential")  # their algo.q_init
 LOOKBACK_STARTS = ("zero", "start_up")
 # algo=ac_nn's options (the authors' mountain-car notebook: the second of each)
 ACTIVATIONS = ("tanh", "elu", "relu")
@@ -246,7 +211,7 @@ def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` for the first out-of-range value of a composed config's own keys, the
     ones every run has; the env's keys, the spaces, the algo's keys and the potentials are checked
     after it (``pba_bench.build.check``)."""
-    require(cfg.task in TASKS, "task", cfg.task, f"one of {list(TASKS)}")
+    require(cfg.task in tasks.NAMES, "task", cfg.task, f"one of {list(tasks.NAMES)}")
     require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
              "seeding, which Stable-Baselines3 uses, takes 32 bits)")
     require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")

@@ -11,6 +11,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
+from pba_bench import schemes
 from pba_bench.errors import SingularPolicyError
 
 
@@ -284,15 +285,19 @@ def expected_actor_update(model, theta: np.ndarray, scheme: str, phi_s: np.ndarr
     ev = evaluate(model, pi, gamma)
     phi = phi_sa.copy()
     phi[~live] = 0.0
-    if scheme == "none":
+    spec = schemes.spec(scheme)
+    if spec.learned:
+        raise ValueError(f"scheme={scheme}: a learned potential has no exact critic here")
+    form = spec.td_form
+    if form == "none":
         target = ev.Q - ev.V[:, None]
-    elif scheme == "pbrs":
+    elif form == "pbrs":
         crit = evaluate(model, pi, gamma, reward=pbrs_reward(model, phi_s, gamma))
         target = crit.Q - crit.V[:, None]
-    elif scheme == "ahead":
+    elif form == "ahead":
         crit = evaluate(model, pi, gamma, reward=lookahead_reward(model, pi, phi_sa, gamma))
         target = crit.Q - crit.V[:, None] + (phi if add_back else 0.0)
-    elif scheme == "back":
+    elif form == "back":
         V, f = lookback_critic(model, pi, phi, gamma)
         q = model.R + phi - f[:, None] / gamma + gamma * expected_next(model.P, V)
         target = q - V[:, None] + (f[:, None] / gamma if add_back else 0.0)

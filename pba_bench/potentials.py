@@ -22,11 +22,14 @@ import numpy as np
 from hydra.utils import get_method
 from omegaconf import DictConfig, OmegaConf
 
+from pba_bench import schemes
 from pba_bench.errors import ConfigError, PotentialError
 
-STATE_SCHEMES = ("pbrs",)
-ACTION_SCHEMES = ("ahead", "back")
-ADVICE_SCHEMES = ("dpba", "pies")  # a potential learned from scheme.advice_reward (trainers/td_control.py)
+# The schemes by what they need (their SchemeSpec.potential, pba_bench.schemes).
+NO_POTENTIAL = schemes.needing("none")
+STATE_SCHEMES = schemes.needing("state")
+ACTION_SCHEMES = schemes.needing("action")
+ADVICE_SCHEMES = schemes.needing("advice")  # a potential learned from scheme.advice_reward (trainers/td_control/)
 # How each kind is called; an advice reward (DPBA, PIES) is called like an action potential, with
 # the next observation where an action potential takes its info.
 SIGNATURES = {"state": "(obs, info)", "action": "(obs, action, info)", "advice": "(obs, action, next_obs)"}
@@ -158,11 +161,10 @@ def _needs(scheme: str) -> str:
 def for_scheme(scheme: str, env_name: str, path: str | None = None, kwargs: dict | None = None) -> Potential | None:
     """The potential a scheme uses (``path`` or the paper's), or None for ``none``; ``ConfigError``
     for a scheme name no code implements (never a silent run without a potential)."""
-    if scheme == "none" or scheme in ADVICE_SCHEMES:
+    if scheme in NO_POTENTIAL or scheme in ADVICE_SCHEMES:
         return None
     if scheme not in STATE_SCHEMES + ACTION_SCHEMES:
-        raise ConfigError(f"scheme={scheme} is not a known scheme; allowed: none, "
-                          f"{', '.join(STATE_SCHEMES + ACTION_SCHEMES + ADVICE_SCHEMES)}")
+        raise ConfigError(f"scheme={scheme} is not a known scheme; allowed: {', '.join(schemes.NAMES)}")
     return resolve(path or default_path(env_name, scheme), kind_of(scheme), kwargs)
 
 
@@ -239,7 +241,7 @@ def from_config(scheme_cfg, env_name: str) -> Scheme:
     if name in ADVICE_SCHEMES and not scheme_cfg.get("advice_reward"):
         raise ConfigError(f"scheme.advice_reward=None is not allowed: scheme={name} needs an advice reward "
                           f"{SIGNATURES['advice']} -> float; set scheme.advice_reward=pkg.module:function")
-    if name not in ("none", *ADVICE_SCHEMES) and not path:
+    if name not in (*NO_POTENTIAL, *ADVICE_SCHEMES) and not path:
         kind = kind_of(name)
         raise ConfigError(f"scheme.{kind}_potential={path} is not allowed: {_needs(name)} {SIGNATURES[kind]} -> float "
                           f"and env={env_name} has none built in; set "

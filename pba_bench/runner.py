@@ -9,7 +9,7 @@ from pathlib import Path
 
 from omegaconf import DictConfig
 
-from pba_bench import build, config, files, metrics, sweep, tensorboard_log
+from pba_bench import build, config, files, metrics, sweep, tasks, tensorboard_log
 from pba_bench.envs import registry
 from pba_bench.trainers import saved
 from pba_bench.trainers.run import Run
@@ -80,18 +80,7 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
     if run.task == "train":
         result = run.algo_spec.train(run, on_progress)
         return _finish(run_dir, run, result, time.perf_counter() - tic)
-    if run.task == "soft_q_equivalence":
-        from pba_bench.trainers import soft_q
-
-        summary = {"task": run.task, **soft_q.equivalence(run.env, run.algo, run.seed, run.episodes,
-                                                          run.scheme.terminal_potential, run.scheme)}
-    elif run.task == "wiewiora_equivalence":
-        from pba_bench.trainers import td_equivalence
-
-        summary = {"task": run.task, "algo": run.algo.name, "exploration": run.algo.exploration,
-                   **td_equivalence.equivalence(run)}
-    else:
-        summary = {"task": run.task, **run.env_spec.exact_analysis(run.env)}
+    summary = {"task": run.task, **tasks.spec(run.task).execute(run)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
     files.write_json(run_dir / files.SUMMARY, summary)
     return summary
@@ -146,24 +135,9 @@ def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
 def one_line(summary: dict, env_name: str | None = None) -> str:
     """A short human summary of a run (a few lines for the experiments); ``env_name`` says whether the
     share of episodes ended by termination reads as success (the paper's envs) or not."""
-    task = summary.get("task", "train")
-    if task == "soft_q_equivalence":
-        return (f"max |dQ - dQ'| = {summary['max_abs_delta_q_gap']:.3g} over {summary['steps_compared']} updates "
-                f"({summary['terminal_transitions']} terminal), max |Q' - Q - phi| = "
-                f"{summary['max_abs_q_gap_final']:.3g}, actions agree: {summary['actions_agree']}")
-    if task == "wiewiora_equivalence":
-        return "\n".join(f"{name}: max |dQ - dQ'| = {p['max_abs_delta_q_gap']:.3g} over {p['steps_compared']} updates "
-                         f"({p['terminal_transitions']} terminal), max |Q' - Q - phi| = {p['max_abs_q_gap_final']:.3g}, "
-                         f"actions agree: {p['actions_agree']}" for name, p in summary.items() if name in ("pbrs", "ahead"))
-    if task == "exact":
-        probs = ", ".join(f"{a} {p:.4f}" for a, p in summary["policy_at_aliased_observation"].items())
-        return (f"p_jump={summary['p_jump']} alias={summary['alias']}\n"
-                f"  J* (fully observed) = {summary['j_star_mdp']:.6f}\n"
-                f"  best memoryless J   = {summary['j_best_memoryless']:.6f} "
-                f"(certified optimal: {summary['certified_optimal']}, deterministic: {summary['deterministic']})\n"
-                f"  its action probabilities at the aliased observation {next(iter(summary['expected_visits']))}: {probs}\n"
-                f"  expected visits {summary['expected_visits']}\n"
-                f"  expected episode length = {summary['expected_episode_length']:.6f}")
+    task = summary.get("task", tasks.TRAIN)
+    if task != tasks.TRAIN:
+        return tasks.spec(task).describe(summary)
     conv = summary["episodes_to_converge"]
     ended = "success" if env_name is None or registry.spec(env_name).termination_is_success else "terminated"
     converged = ("at episode " + str(conv) if conv else "no") if summary["converged"] is not None else "n/a (no threshold)"

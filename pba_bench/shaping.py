@@ -1,4 +1,5 @@
-"""Shaping schemes: the one place where F, the TD error and the actor target are made.
+"""Shaping rules: the one place where F, the TD error and the actor target are made (which scheme
+uses which form: ``pba_bench.schemes``).
 
 Schemes (paper Sec. III-C and Algorithm AC-PBA):
 
@@ -23,13 +24,15 @@ from __future__ import annotations
 
 import numba
 
-SCHEMES = ("none", "pbrs", "ahead", "back")
-NONE, PBRS, AHEAD, BACK = range(len(SCHEMES))
+from pba_bench import schemes
+
+SCHEMES = schemes.TD_FORMS  # the forms of F, in the order of their codes
+NONE, PBRS, AHEAD, BACK = range(len(SCHEMES))  # schemes.TD_FORMS's order
 
 
 def scheme_id(name: str) -> int:
-    """Integer code of a scheme name (what the compiled loops take)."""
-    return SCHEMES.index(name)
+    """The ``shaped_td`` code of a scheme (its spec's ``td_form``: DPBA's F has look-ahead's form)."""
+    return schemes.spec(name).td_code
 
 
 @numba.njit(cache=True)

@@ -23,7 +23,10 @@ import time
 
 import numpy as np
 
-from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig, TdControlConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
+from pba_bench.trainers.soft_q import SoftQConfig
+from pba_bench.trainers.td_control import TdControlConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs.gym_env import GymConfig

@@ -4,7 +4,7 @@ import numpy as np
 import pytest
 
 from pba_bench import metrics, potentials
-from pba_bench.config import AcTabularConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular, diagnostics

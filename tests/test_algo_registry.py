@@ -12,7 +12,7 @@ import numpy as np
 import pytest
 from composing import ALGO_NEEDS, algo_overrides, compose, scheme_overrides
 
-from pba_bench import build, config, files, potentials, runner, sweep
+from pba_bench import build, config, files, potentials, runner, schemes, sweep
 from pba_bench.errors import ConfigError
 from pba_bench.trainers import evaluation
 from pba_bench.trainers import registry as algos
@@ -64,7 +64,7 @@ def test_each_entry_composes_and_its_record_carries_its_numerics_version(name):
 @pytest.mark.parametrize("name", NAMES)
 def test_a_scheme_an_algo_does_not_implement_is_one_line_before_any_work(name):
     _needs_sb3(name)
-    for scheme in sorted(set(algos.ALL_SCHEMES) - set(algos.spec(name).schemes)):
+    for scheme in sorted(set(schemes.NAMES) - set(algos.spec(name).schemes)):
         with pytest.raises(ConfigError, match=f"^scheme={scheme} is not allowed: algo={name} supports"):
             build.check(_cfg(name, f"scheme={scheme}"))
     with pytest.raises(ConfigError, match=f"^scheme=nope is not allowed: algo={name} supports"):

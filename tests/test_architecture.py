@@ -23,7 +23,8 @@ LAYERS = [
     ("trainers", ("pba_bench.trainers",)),
     ("envs", ("pba_bench.envs", "pba_bench.paper_potentials", "pba_bench.wrappers", "pba_bench.examples",
               "pba_bench.suite")),
-    ("core", ("pba_bench.config", "pba_bench.potentials", "pba_bench.shaping", "pba_bench.exact",
+    ("core", ("pba_bench.config", "pba_bench.schemes", "pba_bench.tasks", "pba_bench.potentials", "pba_bench.shaping",
+              "pba_bench.exact",
               "pba_bench.metrics", "pba_bench.files", "pba_bench.packed", "pba_bench.machine", "pba_bench.zoo",
               "pba_bench.errors",
               "pba_bench")),
@@ -84,7 +85,8 @@ def test_the_walk_sees_the_imports_it_should():
     # A guard for the tests below: the walk must see top-level and function-local imports.
     assert "pba_bench.errors" in GRAPH["pba_bench.potentials"]
     assert "pba_bench.sweeper" in GRAPH["hydra_plugins.pba_bench_sweeper.pba_sweeper"]  # a local import
-    assert "pba_bench.trainers.soft_q" in GRAPH["pba_bench.runner"]
+    assert "pba_bench.tasks" in GRAPH["pba_bench.runner"]
+    assert "pba_bench.trainers.td_control" in GRAPH["pba_bench.trainers.registry"]  # a family's light __init__
 
 
 def test_no_import_cycle():

@@ -10,7 +10,7 @@ import pytest
 from composing import compose
 from pba_bench import build, exact, potentials, shaping
 from pba_bench import paper_potentials as pp
-from pba_bench.config import AcTabularConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import ac_tabular
@@ -284,7 +284,7 @@ def test_setting_paper_text_is_the_default():
 
 
 def test_soft_q_follows_the_env_options():
-    from pba_bench.config import SoftQConfig
+    from pba_bench.trainers.soft_q import SoftQConfig
     from pba_bench.trainers import soft_q
 
     def curve(**options):  # a near-uniform soft-Q walker: it walks into the puddle often

@@ -13,7 +13,9 @@ import pytest
 from composing import ALGO_NEEDS, algo_overrides, compose
 
 from pba_bench import build, exact, files, potentials, runner
-from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
+from pba_bench.trainers.soft_q import SoftQConfig
 from pba_bench.envs import gym_env, registry, tabular
 from pba_bench.envs.gym_env import GymConfig
 from pba_bench.errors import ConfigError
@@ -118,7 +120,7 @@ def test_other_finite_envs_train_with_the_plain_loop(monkeypatch):
     assert gym_env.tabular_model(env) is None
     assert tabular.toy_text_model(gym.make("Taxi-v4", fickle_passenger=True)) is None  # draws outside its tables
     calls = []
-    monkeypatch.setattr(ac_tabular, "reference_run", lambda *a, **k: calls.append(a) or "plain")
+    monkeypatch.setattr("pba_bench.trainers.ac_tabular.loop.reference_run", lambda *a, **k: calls.append(a) or "plain")
     assert ac_tabular.train(env, "none", AcTabularConfig(), 0, 3) == "plain" and calls
 
 

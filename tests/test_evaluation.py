@@ -5,7 +5,9 @@ import pytest
 import torch
 
 from pba_bench import files
-from pba_bench.config import AcNNConfig, AcTabularConfig, SoftQConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
+from pba_bench.trainers.soft_q import SoftQConfig
 from pba_bench.envs import registry
 from pba_bench.envs.gym_env import GymConfig
 from pba_bench.envs.mountain_car import MountainCarConfig

@@ -9,7 +9,9 @@ import pytest
 
 from composing import algo_overrides, compose
 from pba_bench import evaluate, files, runner, sweep
-from pba_bench.config import AcNNConfig, AcTabularConfig, TdControlConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
+from pba_bench.trainers.td_control import TdControlConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig

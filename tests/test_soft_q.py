@@ -6,7 +6,7 @@ import numpy as np
 import pytest
 
 from pba_bench import potentials
-from pba_bench.config import SoftQConfig
+from pba_bench.trainers.soft_q import SoftQConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs import puddle_jump as pj
 from pba_bench.trainers import soft_q

@@ -1,6 +1,7 @@
-"""Tabular Q-learning and SARSA with advice, DPBA and PIES (pba_bench.trainers.td_control): update
-rules by hand, the compiled loop against the plain one, Wiewiora's equivalences exactly, what
-breaks them, and the look-back fixed point on the known model."""
+"""Tabular Q-learning, SARSA and Expected SARSA with advice, DPBA and PIES (pba_bench.trainers.td_control):
+update rules by hand, the compiled loop against the plain one, Wiewiora's equivalences exactly, what
+breaks them, and the look-back fixed point on the known model. Every test over ``LEARNERS`` covers
+every entry of the family in the registry."""
 
 from __future__ import annotations
 
@@ -11,16 +12,16 @@ import numpy as np
 import pytest
 
 from pba_bench import exact, potentials
-from pba_bench.config import TdControlConfig
+from pba_bench.trainers.td_control import TdControlConfig
 from pba_bench.envs import tabular
 from pba_bench.envs.gym_env import GymConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.trainers import run as run_
-from pba_bench.trainers import td_control, td_equivalence, traces
+from pba_bench.trainers import registry, td_control, td_equivalence, traces
 
 EX = "pba_bench.examples.advice_grids"
 TOY = GymConfig(id="pba_bench/AdviceToy-v0")
-LEARNERS = ("q_learning", "sarsa")
+LEARNERS = tuple(name for name, spec in registry.ALGOS.items() if spec.schema is TdControlConfig)
 EXPLORATIONS = ("epsilon_greedy", "boltzmann")
 
 
@@ -103,13 +104,16 @@ def test_first_update_by_hand(learner, scheme):
     steps = {0: 1, 1: 0, 2: 2, 3: 3}
     good = {(0, 1), (2, 0), (3, 3)}  # (obs, action) pairs whose move the good advice rewards
     phi = lambda o, a: float((o, a) in good)  # noqa: E731 - the toy's action potential, by hand
-    # Q-learning bootstraps on the first argmax of Q (+ phi for look-ahead) at o1, all 0 but phi
+    # Q-learning bootstraps on the first argmax of Q (+ phi for look-ahead) at o1, all 0 but phi;
+    # Expected SARSA on pi(.|o1), uniform at epsilon = 1 (Q(o1, .) = 0, so only F's phi term remains)
     b = a1 if learner == "sarsa" else (int(np.argmax([phi(o1, x) for x in range(4)])) if scheme == "ahead" else 0)
     expected_dphi = 0.0
     if scheme == "none":
         F = 0.0
     elif scheme == "pbrs":
         F = gamma * -steps[o1] - -steps[o0]
+    elif scheme == "ahead" and learner == "expected_sarsa":
+        F = gamma * sum(0.25 * phi(o1, x) for x in range(4)) - phi(o0, a0)
     elif scheme == "ahead":
         F = gamma * phi(o1, b) - phi(o0, a0)
     elif scheme == "back":
@@ -124,6 +128,57 @@ def test_first_update_by_hand(learner, scheme):
     assert params["trace_obs"][0] == o0 and params["trace_action"][0] == a0
     assert params["trace_dq"][0] == pytest.approx(lr * (r + F), abs=1e-15)
     assert params["trace_dphi"][0] == pytest.approx(expected_dphi, abs=1e-15)
+
+
+def test_expected_sarsas_pi_is_the_distribution_choose_draws_from():
+    """pi(.|s') by hand: epsilon-greedy puts epsilon / n on every action and (1 - epsilon) / m more on
+    each of the m greedy ones (ties within TIE_RTOL); Boltzmann is softmax(values / temperature); and
+    ``choose``'s empirical frequencies match it."""
+    values = np.array([[1.0, 3.0, 3.0 - 1e-12, 0.0]])  # a 1e-12 gap counts as a tie
+    probs = np.empty(4)
+    td_control.behaviour_probs.py_func(values, td_control.EPSILON_GREEDY, 0.2, 1.0, probs)
+    assert np.allclose(probs, [0.05, 0.45, 0.45, 0.05], rtol=0, atol=1e-15)
+    td_control.behaviour_probs.py_func(values, td_control.BOLTZMANN, 0.2, 0.5, probs)
+    assert np.allclose(probs, np.exp(values[0] / 0.5) / np.exp(values[0] / 0.5).sum())
+    rng, spare = np.random.default_rng(0), np.empty(4)
+    draws = [td_control.choose.py_func(values, td_control.EPSILON_GREEDY, 0.2, 1.0, rng, spare) for _ in range(20000)]
+    assert np.allclose(np.bincount(draws, minlength=4) / 20000, [0.05, 0.45, 0.45, 0.05], atol=0.01)
+    Q = np.array([[2.0, -1.0, 4.0, 0.5]])
+    assert td_control.expected_value.py_func(np.array([0.1, 0.2, 0.3, 0.4]), Q, 0) == pytest.approx(1.4, abs=1e-15)
+    assert td_control.expected_value(np.array([0.1, 0.2, 0.3, 0.4]), Q, 0) == td_control.expected_value.py_func(
+        np.array([0.1, 0.2, 0.3, 0.4]), Q, 0)
+
+
+def test_expected_sarsas_second_update_by_hand():
+    """One update with a non-zero Q(s', .) and epsilon < 1: Expected SARSA's target is
+    r + gamma * sum_b pi(b|s') Q(s', b), pi the epsilon-greedy behaviour at s' before the update; SARSA's
+    is r + gamma * Q(s', a'), Q-learning's r + gamma * max_b Q(s', b). The toy's transitions are
+    deterministic and Q0 = phi(s, a) (``q_init=action_potential``) makes Q(s', .) differ by action."""
+    pot = potentials.resolve(f"{EX}:toy_good_potential", "action")
+    phi = np.array([[pot(o, {}, a) for a in range(4)] for o in range(4)])
+    eps, lr, gamma = 0.4, 0.5, 0.9
+    firsts = {}
+    for learner in LEARNERS:
+        algo = TdControlConfig(name=learner, lr=lr, gamma=gamma, epsilon=eps, epsilon_final=eps,
+                               q_init="action_potential")
+        scheme = potentials.Scheme("none", state_path=None, action_path=f"{EX}:toy_good_potential")
+        result = td_control.train_run(run_.of(TOY, scheme, algo, 4, 1), record=True)
+        firsts[learner] = result.params
+    env = gym.make(TOY.id).unwrapped
+    p = firsts["expected_sarsa"]
+    o0, a0 = int(p["trace_obs"][0]), int(p["trace_action"][0])
+    cell1, r, done = env.move((2, 1), a0)
+    o1 = env.index(cell1)
+    assert not done
+    row = phi[o1]
+    greedy = np.isclose(row, row.max())
+    pi = eps / 4 + (1 - eps) * greedy / greedy.sum()
+    assert p["trace_dq"][0] == pytest.approx(lr * (r + gamma * (pi @ row) - phi[o0, a0]), abs=1e-15)
+    q = firsts["q_learning"]
+    assert q["trace_obs"][0] == o0 and q["trace_action"][0] == a0  # the same first draws
+    assert q["trace_dq"][0] == pytest.approx(lr * (r + gamma * row.max() - phi[o0, a0]), abs=1e-15)
+    if (pi @ row) != row.max():
+        assert p["trace_dq"][0] != q["trace_dq"][0]
 
 
 def test_terminal_step_bootstraps_nothing_and_dpba_takes_phi_terminal_zero():

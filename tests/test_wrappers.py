@@ -6,7 +6,8 @@ import pytest
 from gymnasium.utils.env_checker import check_env
 
 from pba_bench import paper_potentials as pp
-from pba_bench.config import AcNNConfig, AcTabularConfig
+from pba_bench.config import AcNNConfig
+from pba_bench.trainers.ac_tabular import AcTabularConfig
 from pba_bench.envs.puddle_jump import PuddleJumpConfig
 from pba_bench.envs.mountain_car import MountainCarConfig
 from pba_bench.envs import mountain_car as mc

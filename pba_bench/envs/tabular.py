@@ -11,15 +11,23 @@ the start state is drawn the same way from ``start_cum`` if ``draw_start``.
 ``TaxiEnv`` (not with ``fickle_passenger``, whose extra draws are not in its tables); ``model_of``
 also takes a model an env offers itself (``outcome_model()``); for any other finite env the
 trainers run their plain loop over ``gymnasium.make``. ``exact_model`` turns a
-model into the arrays ``pba_bench.exact`` takes.
+model into the arrays ``pba_bench.exact`` takes. ``OutcomeModel.arrays`` is the one shape the
+compiled loops take a model in (an ``Arrays`` namedtuple, which numba takes as it is), stepped by
+``step_in`` and started by ``start_in``.
 """
 
 from __future__ import annotations
 
+from collections import namedtuple
 from dataclasses import dataclass
+from functools import cached_property
 
 import numba
 import numpy as np
+
+
+# What a compiled loop reads of an ``OutcomeModel``: its tables and its start rule, in one namedtuple.
+Arrays = namedtuple("Arrays", "obs_of next_state cum reward terminated n_outcomes draws start_cum draw_start start_state")
 
 
 @dataclass(frozen=True)
@@ -49,6 +57,12 @@ class OutcomeModel:
     @property
     def n_obs(self) -> int:
         return int(self.obs_of.max()) + 1
+
+    @cached_property
+    def arrays(self) -> Arrays:
+        """The model as the compiled loops take it (built once per model; the same arrays, not copies)."""
+        return Arrays(self.obs_of, self.next_state, self.cum, self.reward, self.terminated, self.n_outcomes,
+                      self.draws, self.start_cum, bool(self.draw_start), int(self.start_state))
 
 
 @numba.njit(cache=True)
@@ -81,6 +95,25 @@ def start(rng, start_cum, draw_start, start_state):
     if draw_start:
         return categorical(start_cum, start_cum.shape[0], rng.random())
     return start_state
+
+
+@numba.njit(cache=True)
+def outcome_in(s, a, rng, M):
+    """``outcome`` on an ``Arrays`` model ``M``: the index of the outcome of ``a`` in ``s``."""
+    return outcome(s, a, rng, M.cum, M.n_outcomes, M.draws)
+
+
+@numba.njit(cache=True)
+def step_in(s, a, rng, M):
+    """``step`` on an ``Arrays`` model ``M``: (next state, reward, terminated), drawing as the env does."""
+    k = outcome(s, a, rng, M.cum, M.n_outcomes, M.draws)
+    return M.next_state[s, a, k], M.reward[s, a, k], M.terminated[s, a, k]
+
+
+@numba.njit(cache=True)
+def start_in(rng, M):
+    """``start`` on an ``Arrays`` model ``M``: an episode's first state."""
+    return start(rng, M.start_cum, M.draw_start, M.start_state)
 
 
 def from_outcomes(outcomes: list[list[list[tuple]]], start_probs: np.ndarray, *, draws: np.ndarray | None = None,

@@ -27,7 +27,7 @@ import numpy as np
 import pandas as pd
 from scipy import stats as sps
 
-from pba_bench import files, metrics
+from pba_bench import files, metrics, schemes
 from pba_bench.errors import NoRunsError
 from pba_bench.envs import registry
 from pba_bench.report import figures, stats, tables
@@ -35,7 +35,7 @@ from pba_bench.report.collect import Collection, collect
 from pba_bench.trainers import registry as algos
 
 ROW_KEYS = ("env_id", "learner", "scheme.name")
-SCHEME_ORDER = ("none", "pbrs", "ahead", "back", "dpba", "pies")
+SCHEME_ORDER = schemes.NAMES
 FIRST_PART = 0.25  # share of the training episodes whose mean return measures early learning
 
 
@@ -131,9 +131,9 @@ def _threshold(g: pd.DataFrame, _: pd.DataFrame) -> dict:
 def _p_vs_none(g: pd.DataFrame, runs: pd.DataFrame) -> dict:
     """Two-sided permutation p of the first-quarter return against ``none`` of the same env and learner."""
     task, learner, scheme = (g[k].iloc[0] for k in ROW_KEYS)
-    base = runs[(runs["env_id"] == task) & (runs["learner"] == learner) & (runs["scheme.name"] == "none")]
+    base = runs[(runs["env_id"] == task) & (runs["learner"] == learner) & (runs["scheme.name"] == schemes.BASELINE)]
     p = (stats.compare_means(g["first_part_return"].to_numpy(float), base["first_part_return"].to_numpy(float))["p_value"]
-         if scheme != "none" and len(base) else np.nan)
+         if scheme != schemes.BASELINE and len(base) else np.nan)
     return {"p_vs_none": p}
 
 
@@ -214,7 +214,7 @@ def tuning_scores(runs: pd.DataFrame) -> tuple[list[str], pd.DataFrame]:
     """(the learning-rate keys the runs have, one row per candidate: its seed-averaged mean env return
     over all training episodes ``score`` and ``seeds``), from ``scheme=none`` runs of one env and algo
     with a ``mean_return_all`` column; ``ValueError`` if there are none."""
-    none = runs[runs["scheme.name"] == "none"]
+    none = runs[runs["scheme.name"] == schemes.BASELINE]
     tunable = [k for algo in none["algo.name"].unique() for k in algos.spec(algo).tunable_keys]  # the algo's entry
     keys = [k for k in dict.fromkeys(tunable) if k in none and none[k].notna().all()]
     if none.empty or not keys:

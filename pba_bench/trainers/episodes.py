@@ -15,10 +15,10 @@ from collections.abc import Callable
 import gymnasium as gym
 import numpy as np
 
-from pba_bench import potentials
+from pba_bench import potentials, schemes
 from pba_bench.trainers import evaluation as evaluation_
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays, empty_curve
-from pba_bench.wrappers import LookBackAdvice, PotentialShaping
+from pba_bench.trainers.spec import load
 
 
 class Progress:
@@ -177,11 +177,10 @@ class EpisodeRecorder(gym.Wrapper):
 
 
 def make_recorded_env(env_cfg, env_spec, scheme: potentials.Scheme, gamma: float) -> EpisodeRecorder:
-    """The env of ``env_cfg`` (its spec's ``make``), shaped by ``scheme`` (none | pbrs | back) at
-    ``gamma``, under an ``EpisodeRecorder``."""
+    """The env of ``env_cfg`` (its spec's ``make``), shaped by ``scheme``'s reward wrapper (its
+    ``SchemeSpec.wrapper``: pbrs, back; none for the others) at ``gamma``, under an ``EpisodeRecorder``."""
     env = env_spec.make(env_cfg)
-    if scheme.name == "pbrs":
-        env = PotentialShaping(env, scheme.potential, gamma)
-    elif scheme.name == "back":
-        env = LookBackAdvice(env, scheme.potential, gamma)
+    wrapper = schemes.spec(scheme.name).wrapper
+    if wrapper is not None:
+        env = load(wrapper)(env, scheme.potential, gamma)
     return EpisodeRecorder(env, env_spec.episode_stats)

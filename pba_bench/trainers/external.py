@@ -34,7 +34,7 @@ from pathlib import Path
 
 import numpy as np
 
-from pba_bench import potentials
+from pba_bench import potentials, schemes
 from pba_bench.config import require
 from pba_bench.errors import ConfigError, LearnerError
 from pba_bench.trainers.episodes import make_recorded_env
@@ -78,8 +78,8 @@ def validate(cfg) -> None:
     except TypeError as exc:
         raise ConfigError(f"algo.train={cfg.algo.train} cannot be called as train(env, *, seed, episodes, gamma"
                           f"{''.join(', ' + k for k in hyper)}) ({exc})") from None
-    require(cfg.scheme.name != "ahead" or takes_potential(fn), "scheme", cfg.scheme.name,
-            f"none, pbrs or back for algo.train={cfg.algo.train}: look-ahead advice is no reward wrapper, so "
+    require(not schemes.by_learner(cfg.scheme.name) or takes_potential(fn), "scheme", cfg.scheme.name,
+            f"{', '.join(schemes.WRAPPABLE[:-1])} or {schemes.WRAPPABLE[-1]} for algo.train={cfg.algo.train}: look-ahead advice is no reward wrapper, so "
             "algo=external runs it only for a learner that declares a `potential` keyword and shapes itself")
     require(cfg.eval_every == 0, "eval_every", cfg.eval_every,
             "0 for algo=external (pba-bench cannot play your policy; return evaluation numbers as extra keys)")
@@ -116,8 +116,8 @@ def _check(episodes_out, episodes: int, path: str) -> list[Mapping]:
 def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` with the user's function (see the module docstring); its checked curve."""
     fn = resolve(run.algo.train)
-    ahead = run.scheme.name == "ahead"
-    recorded = make_recorded_env(run.env, run.env_spec, potentials.Scheme("none") if ahead else run.scheme,
+    ahead = schemes.by_learner(run.scheme.name)  # the learner shapes itself: the env stays unshaped
+    recorded = make_recorded_env(run.env, run.env_spec, potentials.Scheme(schemes.BASELINE) if ahead else run.scheme,
                                  run.algo.gamma)
     extra = {"potential": run.scheme.potential} if takes_potential(fn) else {}
     try:

@@ -17,7 +17,7 @@ from collections.abc import Callable
 
 import numpy as np
 
-from pba_bench import potentials, zoo
+from pba_bench import potentials, schemes, zoo
 from pba_bench.config import Sb3Config
 from pba_bench.trainers import saved
 from pba_bench.trainers import evaluation as evaluation_
@@ -123,7 +123,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
             return done < episodes
 
     cls = model_class(run)
-    advice = {"potential": run.scheme.potential} if run.scheme.name == "ahead" else {}
+    advice = {"potential": run.scheme.potential} if schemes.by_learner(run.scheme.name) else {}
     threads = torch.get_num_threads()
     torch.set_num_threads(1)  # 64-unit MLPs: more threads only contend (and slow parallel sweeps)
     try:
@@ -181,11 +181,11 @@ def observation_scaler(files_: dict[str, bytes]) -> Callable[[np.ndarray], np.nd
 
 
 def model_class(run) -> type:
-    """The SB3 class a run trains: ``algo.name``'s, or its advised class under ``scheme=ahead``
-    (biased action selection, ``registry.SB3_ADVISED``)."""
+    """The SB3 class a run trains: ``algo.name``'s, or its advised class under a scheme the learner
+    applies (``scheme=ahead``: biased action selection, ``registry.SB3_ADVISED``)."""
     import stable_baselines3
 
-    if run.scheme.name == "ahead":
+    if schemes.by_learner(run.scheme.name):
         return load(SB3_ADVISED[run.algo.name])
     return getattr(stable_baselines3, SB3_CLASSES[run.algo.name])
 
@@ -193,7 +193,7 @@ def model_class(run) -> type:
 def load_model(run, result):
     """The SB3 model of a run's saved ``model.zip`` (``result.saved``), on the CPU (its learner's class)."""
     model = model_class(run).load(io.BytesIO(result.saved["model.zip"]), device="cpu")
-    if run.scheme.name == "ahead":  # biased action selection needs the run's potential back (it is not pickled)
+    if schemes.by_learner(run.scheme.name):  # biased action selection needs the run's potential back (it is not pickled)
         model.potential = model.policy.potential = run.scheme.potential
     return model
 

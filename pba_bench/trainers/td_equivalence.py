@@ -4,7 +4,8 @@
 JAIR 2003); (b) look-ahead advice with biased action selection (acting on Q + phi) learns exactly
 like no advice from Q0 + phi(s, a) (Wiewiora et al., ICML 2003). "Exactly": on the same seed (the
 same random stream) both agents take the same actions, and Q' = Q + Phi after every update. Both
-hold for Q-learning and SARSA, epsilon-greedy and Boltzmann, with Phi(terminal) = 0. A potential
+hold for Q-learning, SARSA and Expected SARSA (whose look-ahead F takes phi(s', .)'s expectation under
+the behaviour policy, docs/theory.md), epsilon-greedy and Boltzmann, with Phi(terminal) = 0. A potential
 that changes while learning (DPBA's, corrected) breaks (b) at the first update that changes it.
 """
 
@@ -24,7 +25,7 @@ PAIRS = {"pbrs": "potential", "ahead": "action_potential"}  # shaped scheme -> t
 
 def pair(run, scheme_name: str) -> tuple:
     """(shaped run, plain run) of equivalence ``scheme_name`` ("pbrs" or "ahead") for a ``Run`` of
-    q_learning or sarsa: the shaped one from Q0 = 0 with the scheme's potential, the plain one
+    q_learning, sarsa or expected_sarsa: the shaped one from Q0 = 0 with the scheme's potential, the plain one
     (scheme none) from Q0 + that potential."""
     kind = potentials.kind_of(scheme_name)
     potential = run.scheme.init_potential(kind)
@@ -54,3 +55,8 @@ def equivalence(run) -> dict:
 def of(env, algo, seed: int, episodes: int) -> dict:
     """``equivalence`` of a ``Run`` made from objects (the env's built-in potentials)."""
     return equivalence(run_.of(env, "none", algo, seed, episodes))
+
+
+def summary(run) -> dict:
+    """``experiment=wiewiora_equivalence`` on a built ``Run``: its learner and exploration, then ``equivalence``."""
+    return {"algo": run.algo.name, "exploration": run.algo.exploration, **equivalence(run)}

@@ -26,24 +26,23 @@ the oracle, and the trainer of every other finite env). Tests prove their curves
 
 from __future__ import annotations
 
+from collections import namedtuple
 from collections.abc import Callable
 
 import numba
 import numpy as np
 
 from pba_bench import potentials, shaping
-from pba_bench.config import ACTOR_UPDATES, AcTabularConfig
 from pba_bench.envs import registry, tabular
-from pba_bench.trainers.result import RunResult, set_row, zero_curve
-from pba_bench.trainers import diagnostics, evaluation as evaluation_
+from pba_bench.trainers import diagnostics, driver, evaluation as evaluation_
 from pba_bench.trainers import run as run_
-from pba_bench.trainers.episodes import Progress
+from pba_bench.trainers.ac_tabular import ACTOR_UPDATES, AcTabularConfig
+from pba_bench.trainers.result import RunResult, set_row
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
-CHUNKS = 100  # progress granularity: the compiled loop returns to Python this often per run
-
-
 SOFTMAX, TAKEN_ACTION = range(len(ACTOR_UPDATES))  # algo.actor_update, by code
+# What the compiled segment reads besides the tables and the model: the run's rule.
+Rule = namedtuple("Rule", "scheme gamma lr_actor lr_critic actor_update first_action phi_terminal max_steps")
 
 
 @numba.njit(cache=True)
@@ -65,50 +64,50 @@ def actor_critic_update(theta, V, o, a, target, delta, lr_actor, lr_critic, prob
 
 
 @numba.njit(cache=True)
-def _run_episodes(theta, V, rng, first, count, env_return, shaped_return, length, reached, obs_of,
-                  next_state, cum, reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state,
-                  max_steps, phi_s, phi_sa, scheme, gamma, lr_actor, lr_critic, actor_update, first_action,
-                  phi_terminal, sums):
+def segment(theta, V, rng, first, count, curve_env_return, curve_shaped_return, curve_length, curve_reached, M,
+            phi_s, phi_sa, R, sums):
+    """Episodes ``first .. first + count - 1`` of AC-PBA over the outcome model ``M`` (``tabular.Arrays``),
+    updating theta and V in place and filling the curve's rows; ``R``: the run's ``Rule``."""
     probs = np.empty(theta.shape[1])
     for ep in range(first, first + count):
-        s = tabular.start(rng, start_cum, draw_start, start_state)
-        o = obs_of[s]
+        s = tabular.start_in(rng, M)
+        o = M.obs_of[s]
         boltzmann_row(theta, o, 1.0, probs)
         a = sample_action(probs, rng.random())
-        phi_prev = phi_sa[s, first_action] if first_action >= 0 else 0.0
+        phi_prev = phi_sa[s, R.first_action] if R.first_action >= 0 else 0.0
         ret = 0.0
         shaped_ret = 0.0
         t = 0
         while True:
-            s2, r, terminated = tabular.step(s, a, rng, next_state, cum, reward, terminal, n_outcomes, draws)
+            s2, r, terminated = tabular.step_in(s, a, rng, M)
             t += 1
-            truncated = (not terminated) and t >= max_steps
-            o2 = obs_of[s2]
+            truncated = (not terminated) and t >= R.max_steps
+            o2 = M.obs_of[s2]
             a2 = 0
-            if scheme == shaping.AHEAD and not terminated:
+            if R.scheme == shaping.AHEAD and not terminated:
                 boltzmann_row(theta, o2, 1.0, probs)
                 a2 = sample_action(probs, rng.random())
             shaped, delta, tgt = shaping.shaped_td(
-                scheme, r, gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
-                phi_prev, V[o], V[o2], phi_terminal)
+                R.scheme, r, R.gamma, terminated, phi_s[s], phi_s[s2], phi_sa[s, a], phi_sa[s2, a2],
+                phi_prev, V[o], V[o2], R.phi_terminal)
             v_pi = boltzmann_row(theta, o, 1.0, probs)
             if sums.shape[0] > 0:
                 diagnostics.add(sums, ep, delta, V[o], diagnostics.softmax_entropy(theta, o, 1.0, probs, v_pi),
                                 shaped - r)
-            actor_critic_update(theta, V, o, a, tgt, delta, lr_actor, lr_critic, probs, actor_update)
+            actor_critic_update(theta, V, o, a, tgt, delta, R.lr_actor, R.lr_critic, probs, R.actor_update)
             ret += r
             shaped_ret += shaped
             if terminated or truncated:
                 break
-            if scheme != shaping.AHEAD:
+            if R.scheme != shaping.AHEAD:
                 boltzmann_row(theta, o2, 1.0, probs)
                 a2 = sample_action(probs, rng.random())
             phi_prev = phi_sa[s, a]
             s, o, a = s2, o2, a2
-        env_return[ep] = ret
-        shaped_return[ep] = shaped_ret
-        length[ep] = t
-        reached[ep] = terminated
+        curve_env_return[ep] = ret
+        curve_shaped_return[ep] = shaped_ret
+        curve_length[ep] = t
+        curve_reached[ep] = terminated
 
 
 def _first_action(run) -> int:
@@ -123,43 +122,58 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress)
 
 
+def rule_of(run, max_steps: int) -> Rule:
+    """The compiled segment's ``Rule`` of a ``Run``."""
+    algo, scheme = run.algo, run.scheme
+    return Rule(shaping.scheme_id(scheme.name), float(algo.gamma), float(algo.lr_actor), float(algo.lr_critic),
+                ACTOR_UPDATES.index(algo.actor_update), _first_action(run), float(scheme.terminal_potential),
+                int(max_steps))
+
+
+class _Tables:
+    """theta[obs, a] (the softmax actor's preferences) and V[obs] (the critic), both 0 at start: what
+    the greedy policy, the saved policy and the driver read."""
+
+    extra_columns = ()
+
+    def __init__(self, n_obs: int, n_actions: int):
+        self.theta, self.V = np.zeros((n_obs, n_actions)), np.zeros(n_obs)
+
+    def acting(self, done: int) -> np.ndarray:
+        return self.theta
+
+    def params(self, done: int) -> dict:
+        return {"theta": self.theta.copy(), "V": self.V.copy()}
+
+    def finish(self) -> dict:
+        return {}
+
+    def diagnostics(self, sums, curve):
+        return diagnostics.means(sums, curve["length"])
+
+
+class Compiled(_Tables):
+    """AC-PBA's compiled segment over the env's outcome model, fed ``default_rng(seed)``."""
+
+    def __init__(self, run, model: tabular.OutcomeModel):
+        super().__init__(model.n_obs, model.n_actions)
+        self.M = model.arrays
+        self.phi_s, self.phi_sa = registry.potential_tables(run.env, run.scheme.potential, model)
+        self.rule = rule_of(run, registry.time_limit(run.env))
+        self.rng = np.random.default_rng(run.seed)
+
+    def segment(self, first, count, curve, sums):
+        segment(self.theta, self.V, self.rng, first, count, curve["env_return"], curve["shaped_return"],
+                curve["length"], curve["reached_goal"], self.M, self.phi_s, self.phi_sa, self.rule, sums)
+
+
 def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` (``run.episodes`` episodes): the compiled loop over the env's tabular model,
     else the plain loop (``reference_run``); one curve row per episode."""
-    env, scheme, algo = run.env, run.scheme, run.algo
-    model = run.env_spec.tabular_model(env) if run.env_spec.tabular_model else None
+    model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
     if model is None:
         return reference_run(run, on_progress=on_progress)
-    phi_s, phi_sa = registry.potential_tables(env, scheme.potential, model)
-    rng = np.random.default_rng(run.seed)
-    theta = np.zeros((model.n_obs, model.n_actions))
-    V = np.zeros(model.n_obs)
-    episodes = run.episodes
-    curve = zero_curve(episodes)
-    chunk = max(1, -(-episodes // CHUNKS))
-    m = model
-    steps = registry.time_limit(env)
-    recorder = evaluation_.Recorder(run)
-    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
-    for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
-        _run_episodes(theta, V, rng, first, count, curve["env_return"], curve["shaped_return"],
-                      curve["length"], curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
-                      m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps, phi_s,
-                      phi_sa, shaping.scheme_id(scheme.name), algo.gamma, algo.lr_actor, algo.lr_critic,
-                      ACTOR_UPDATES.index(algo.actor_update), _first_action(run), scheme.terminal_potential, sums)
-        if recorder.due(first + count):
-            recorder.record(first + count, int(curve["length"][:first + count].sum()),
-                            evaluation_.greedy_table_policy(theta), policy=_tables(theta, V))
-        if on_progress is not None:
-            on_progress(first + count)
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=_tables(theta, V)(),
-                     evaluation=recorder.table(), diagnostics=diagnostics.means(sums, curve["length"]),
-                     snapshots=recorder.snapshots)
-
-
-def _tables(theta: np.ndarray, V: np.ndarray) -> Callable[[], dict]:
-    """The saved policy's content, taken when called: copies of theta and V."""
-    return lambda: {"theta": theta.copy(), "V": V.copy()}
+    return driver.train(run, Compiled(run, model), on_progress)
 
 
 def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
@@ -188,6 +202,11 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
 
 def reference_run(run, on_step: Callable[..., None] | None = None,
                   on_progress: Callable[[int], None] | None = None) -> RunResult:
+    """``Plain``, the same algorithm as a plain Python loop, under the driver."""
+    return driver.train(run, Plain(run, on_step), on_progress)
+
+
+class Plain(_Tables):
     """The same algorithm as a plain Python loop over the env's ``gymnasium.make`` (its spec's ``make``).
 
     The correctness oracle for the compiled loop, and the trainer of finite envs without a tabular
@@ -197,76 +216,74 @@ def reference_run(run, on_step: Callable[..., None] | None = None,
     gets a dict per step: obs, info, action, reward, next_obs, next_info, terminated, truncated
     and shaped_reward (r + F), to compare with wrappers.
     """
-    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
-    pot = scheme.potential
-    gym_env = run.env_spec.make(env)
-    n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
-    theta = np.zeros((n_obs, n_actions))
-    V = np.zeros(n_obs)
-    probs = np.empty(n_actions)
-    code, gamma = shaping.scheme_id(scheme.name), algo.gamma
-    first_action = _first_action(run)
-    actor_update = ACTOR_UPDATES.index(algo.actor_update)
-    boltzmann = boltzmann_row.py_func
-    sample = sample_action.py_func
-    update = actor_critic_update.py_func
-    rule = shaping.shaped_td.py_func
-    add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
-    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
 
-    def phi(kind, o, info, a=None):  # this scheme's potential (0 if it uses the other kind)
+    def __init__(self, run, on_step: Callable[..., None] | None = None):
+        self.run, self.on_step = run, on_step
+        self.gym_env = run.env_spec.make(run.env)
+        super().__init__(self.gym_env.observation_space.n, self.gym_env.action_space.n)
+        self.probs = np.empty(self.gym_env.action_space.n)
+        self.first_action = _first_action(run)
+        self.obs, self.info = self.gym_env.reset(seed=run.seed)
+        self.rng = self.gym_env.unwrapped.np_random
+
+    def _phi(self, kind, o, info, a=None):  # this scheme's potential (0 if it uses the other kind)
+        pot = self.run.scheme.potential
         if pot is None or pot.kind != kind:
             return 0.0
         return pot(o, info, a)
 
-    curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(run)
-    progress = Progress(episodes, on_progress)
-    o, info = gym_env.reset(seed=seed)
-    rng = gym_env.unwrapped.np_random
-    for ep in range(episodes):
-        if ep:
-            o, info = gym_env.reset()
-        boltzmann(theta, o, 1.0, probs)
-        a = sample(probs, rng.random())
-        phi_prev = phi("action", o, info, first_action) if first_action >= 0 else 0.0
-        ret, shaped_ret, t = 0.0, 0.0, 0
-        while True:
-            info_s = info
-            o2, r, terminated, truncated, info = gym_env.step(a)
-            t += 1
-            a2 = 0
-            if code == shaping.AHEAD and not terminated:
-                boltzmann(theta, o2, 1.0, probs)
-                a2 = sample(probs, rng.random())
-            phi_sa = phi("action", o, info_s, a)
-            # Potentials are never evaluated at a terminal state (shaped_td takes them as 0 there).
-            phi_next = 0.0 if terminated else phi("state", o2, info)
-            phi_next_sa = 0.0 if terminated or code != shaping.AHEAD else phi("action", o2, info, a2)
-            shaped, delta, tgt = rule(code, float(r), gamma, terminated, phi("state", o, info_s), phi_next, phi_sa,
-                                      phi_next_sa, phi_prev, V[o], V[o2], scheme.terminal_potential)
-            if on_step is not None:
-                on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
-                             terminated=terminated, truncated=truncated, shaped_reward=shaped))
-            v_pi = boltzmann(theta, o, 1.0, probs)
-            if sums.shape[0]:
-                add(sums, ep, delta, V[o], entropy(theta, o, 1.0, probs, v_pi), shaped - r)
-            update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, actor_update)
-            ret += r
-            shaped_ret += shaped
-            if terminated or truncated:
-                break
-            if code != shaping.AHEAD:
-                boltzmann(theta, o2, 1.0, probs)
-                a2 = sample(probs, rng.random())
-            phi_prev = phi_sa
-            o, a = o2, a2
-        set_row(curve, ep, ret, shaped_ret, t, terminated)
-        if recorder.due(ep + 1):
-            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(theta),
-                            policy=_tables(theta, V))
-        progress.update(ep + 1)
-    gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=_tables(theta, V)(),
-                     evaluation=recorder.table(), diagnostics=diagnostics.means(sums, curve["length"]),
-                     snapshots=recorder.snapshots)
+    def segment(self, first, count, curve, sums):
+        run, gym_env, rng, theta, V, probs, phi, on_step = (self.run, self.gym_env, self.rng, self.theta, self.V,
+                                                           self.probs, self._phi, self.on_step)
+        scheme, algo = run.scheme, run.algo
+        code, gamma = shaping.scheme_id(scheme.name), algo.gamma
+        first_action = self.first_action
+        actor_update = ACTOR_UPDATES.index(algo.actor_update)
+        boltzmann = boltzmann_row.py_func
+        sample = sample_action.py_func
+        update = actor_critic_update.py_func
+        rule = shaping.shaped_td.py_func
+        add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
+        for ep in range(first, first + count):
+            if ep:
+                self.obs, self.info = gym_env.reset()
+            o, info = self.obs, self.info
+            boltzmann(theta, o, 1.0, probs)
+            a = sample(probs, rng.random())
+            phi_prev = phi("action", o, info, first_action) if first_action >= 0 else 0.0
+            ret, shaped_ret, t = 0.0, 0.0, 0
+            while True:
+                info_s = info
+                o2, r, terminated, truncated, info = gym_env.step(a)
+                t += 1
+                a2 = 0
+                if code == shaping.AHEAD and not terminated:
+                    boltzmann(theta, o2, 1.0, probs)
+                    a2 = sample(probs, rng.random())
+                phi_sa = phi("action", o, info_s, a)
+                # Potentials are never evaluated at a terminal state (shaped_td takes them as 0 there).
+                phi_next = 0.0 if terminated else phi("state", o2, info)
+                phi_next_sa = 0.0 if terminated or code != shaping.AHEAD else phi("action", o2, info, a2)
+                shaped, delta, tgt = rule(code, float(r), gamma, terminated, phi("state", o, info_s), phi_next,
+                                          phi_sa, phi_next_sa, phi_prev, V[o], V[o2], scheme.terminal_potential)
+                if on_step is not None:
+                    on_step(dict(obs=o, info=info_s, action=a, reward=r, next_obs=o2, next_info=info,
+                                 terminated=terminated, truncated=truncated, shaped_reward=shaped))
+                v_pi = boltzmann(theta, o, 1.0, probs)
+                if sums.shape[0]:
+                    add(sums, ep, delta, V[o], entropy(theta, o, 1.0, probs, v_pi), shaped - r)
+                update(theta, V, o, a, tgt, delta, algo.lr_actor, algo.lr_critic, probs, actor_update)
+                ret += r
+                shaped_ret += shaped
+                if terminated or truncated:
+                    break
+                if code != shaping.AHEAD:
+                    boltzmann(theta, o2, 1.0, probs)
+                    a2 = sample(probs, rng.random())
+                phi_prev = phi_sa
+                o, a = o2, a2
+            set_row(curve, ep, ret, shaped_ret, t, terminated)
+
+    def finish(self) -> dict:
+        self.gym_env.close()
+        return {}

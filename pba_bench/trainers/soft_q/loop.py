@@ -13,68 +13,77 @@ trainer of finite envs without a model).
 
 from __future__ import annotations
 
+from collections import namedtuple
 from collections.abc import Callable
 from dataclasses import replace
 
 import numba
 import numpy as np
 
-from pba_bench import potentials, shaping
-from pba_bench.config import SoftQConfig
+from pba_bench import potentials, schemes, shaping
 from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
-from pba_bench.trainers.result import RunResult, set_row, zero_curve
-from pba_bench.trainers import diagnostics, evaluation as evaluation_
+from pba_bench.trainers import diagnostics, driver, evaluation as evaluation_
 from pba_bench.trainers import run as run_
 from pba_bench.trainers import traces
-from pba_bench.trainers.episodes import Progress
+from pba_bench.trainers.result import RunResult, set_row
+from pba_bench.trainers.soft_q import SoftQConfig
 from pba_bench.trainers.tabular_policy import boltzmann_row, sample_action
 
-CHUNKS = 100
+# What the compiled segment reads besides the tables and the model: the run's rule.
+Rule = namedtuple("Rule", "scheme gamma alpha lr terminal_potential max_steps")
 
 
 @numba.njit(cache=True)
-def _run_episodes(Q, rng, first, count, env_return, shaped_return, length, reached, obs_of, next_state, cum,
-                  reward, terminal, n_outcomes, draws, start_cum, draw_start, start_state, max_steps, phi_s,
-                  terminal_potential, scheme, gamma, alpha, lr, trace_o, trace_a, trace_dq, trace_start, sums):
+def segment(Q, rng, first, count, curve_env_return, curve_shaped_return, curve_length, curve_reached, M, phi_s, R,
+            trace_o, trace_a, trace_dq, trace_start, sums):
+    """Episodes ``first .. first + count - 1`` of soft Q-learning over the outcome model ``M``
+    (``tabular.Arrays``), updating Q in place; recording updates from ``trace_start`` on when the
+    trace arrays are not empty. Returns the number of updates recorded so far."""
     probs = np.empty(Q.shape[1])
     spare = np.empty(Q.shape[1])
     k = trace_start
     for ep in range(first, first + count):
-        s = tabular.start(rng, start_cum, draw_start, start_state)
+        s = tabular.start_in(rng, M)
         ret = 0.0
         shaped_ret = 0.0
         t = 0
         while True:
-            o = obs_of[s]
-            v_o = boltzmann_row(Q, o, alpha, probs)
+            o = M.obs_of[s]
+            v_o = boltzmann_row(Q, o, R.alpha, probs)
             a = sample_action(probs, rng.random())
-            s2, r, terminated = tabular.step(s, a, rng, next_state, cum, reward, terminal, n_outcomes, draws)
+            s2, r, terminated = tabular.step_in(s, a, rng, M)
             t += 1
             # V(terminal) := 0 always; phi(terminal) is ``terminal_potential`` (0 by convention;
             # the Prop. 2 experiment sets it non-zero to show why the convention is needed).
-            v_next = 0.0 if terminated else boltzmann_row(Q, obs_of[s2], alpha, spare)
-            phi_next = terminal_potential if terminated else phi_s[s2]
-            shaped, delta, _ = shaping.shaped_td(scheme, r, gamma, False, phi_s[s], phi_next,
+            v_next = 0.0 if terminated else boltzmann_row(Q, M.obs_of[s2], R.alpha, spare)
+            phi_next = R.terminal_potential if terminated else phi_s[s2]
+            shaped, delta, _ = shaping.shaped_td(R.scheme, r, R.gamma, False, phi_s[s], phi_next,
                                                  0.0, 0.0, 0.0, Q[o, a], v_next)
             if sums.shape[0] > 0:
-                diagnostics.add(sums, ep, delta, v_o, diagnostics.softmax_entropy(Q, o, alpha, probs, v_o), shaped - r)
-            Q[o, a] += lr * delta
+                diagnostics.add(sums, ep, delta, v_o, diagnostics.softmax_entropy(Q, o, R.alpha, probs, v_o),
+                                shaped - r)
+            Q[o, a] += R.lr * delta
             if trace_o.size > 0:
                 trace_o[k] = o
                 trace_a[k] = a
-                trace_dq[k] = lr * delta
+                trace_dq[k] = R.lr * delta
                 k += 1
             ret += r
             shaped_ret += shaped
-            if terminated or t >= max_steps:
+            if terminated or t >= R.max_steps:
                 break
             s = s2
-        env_return[ep] = ret
-        shaped_return[ep] = shaped_ret
-        length[ep] = t
-        reached[ep] = terminated
+        curve_env_return[ep] = ret
+        curve_shaped_return[ep] = shaped_ret
+        curve_length[ep] = t
+        curve_reached[ep] = terminated
     return k
+
+
+def _shapes(scheme: potentials.Scheme) -> bool:
+    """The scheme shapes with its (state) potential: PBRS; under ``none`` the potential only sets Q0 + phi."""
+    return schemes.spec(scheme.name).potential == "state"
 
 
 def _state_potential(scheme: potentials.Scheme, env) -> potentials.Potential:
@@ -151,45 +160,64 @@ def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable,
     return evaluation_.sampled_table_policy(probs, rng), lambda a: a
 
 
+class _Table:
+    """Q[obs, a], from Q0 (0, or Q0 + phi(obs) for ``q_init=potential``): what the greedy policy, the
+    saved policy and the driver read."""
+
+    extra_columns = ()
+
+    def acting(self, done: int) -> np.ndarray:
+        return self.Q
+
+    def params(self, done: int) -> dict:
+        return {"Q": self.Q.copy()}
+
+    def finish(self) -> dict:
+        return {}
+
+    def diagnostics(self, sums, curve):
+        return diagnostics.means(sums, curve["length"])
+
+
+class Compiled(_Table):
+    """Soft-Q's compiled segment over the env's outcome model, fed ``default_rng(seed)``; ``record``
+    keeps every update (obs, action, lr * delta)."""
+
+    def __init__(self, run, model: tabular.OutcomeModel, terminal_potential: float = 0.0, record: bool = False):
+        env, scheme, algo = run.env, run.scheme, run.algo
+        self.M = model.arrays
+        self.phi_s, _ = registry.potential_tables(env, scheme.potential if _shapes(scheme) else None, model)
+        self.Q = np.zeros((model.n_obs, model.n_actions))
+        if algo.q_init == "potential":
+            self.Q += observation_potential(env, scheme, run.env_spec)[:, None]
+        steps = registry.time_limit(env)
+        self.rule = Rule(shaping.scheme_id(scheme.name), float(algo.gamma), float(algo.alpha), float(algo.lr),
+                         float(terminal_potential), int(steps))
+        size = run.episodes * steps if record else 0
+        self.record = record
+        self.trace_o, self.trace_a, self.trace_dq = np.zeros(size, np.int64), np.zeros(size, np.int64), np.zeros(size)
+        self.k = 0
+        self.rng = np.random.default_rng(run.seed)
+
+    def segment(self, first, count, curve, sums):
+        self.k = segment(self.Q, self.rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
+                         curve["reached_goal"], self.M, self.phi_s, self.rule, self.trace_o, self.trace_a,
+                         self.trace_dq, self.k, sums)
+
+    def finish(self) -> dict:
+        if not self.record:
+            return {}
+        return dict(trace_obs=self.trace_o[:self.k], trace_action=self.trace_a[:self.k], trace_dq=self.trace_dq[:self.k])
+
+
 def _train(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
            record: bool = False) -> RunResult:
-    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
-    model = run.env_spec.tabular_model(env) if run.env_spec.tabular_model else None
+    model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
     if model is None:
         if record:  # only experiment=soft_q_equivalence records, and build.check requires a model for it
-            raise ValueError(f"env={env.name}: recording soft-Q updates needs a compiled tabular model")
+            raise ValueError(f"env={run.env.name}: recording soft-Q updates needs a compiled tabular model")
         return _reference(run, on_progress, terminal_potential)
-    rng = np.random.default_rng(seed)
-    phi_s, _ = registry.potential_tables(env, scheme.potential if scheme.name == "pbrs" else None, model)
-    Q = np.zeros((model.n_obs, model.n_actions))
-    if algo.q_init == "potential":
-        Q += observation_potential(env, scheme, run.env_spec)[:, None]
-    steps = registry.time_limit(env)
-    size = episodes * steps if record else 0
-    trace_o, trace_a = np.zeros(size, np.int64), np.zeros(size, np.int64)
-    trace_dq = np.zeros(size)
-    curve = zero_curve(episodes)
-    chunk = max(1, -(-episodes // CHUNKS))
-    k = 0
-    m = model
-    recorder = evaluation_.Recorder(run)
-    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
-    for first, count in evaluation_.segments(episodes, chunk, recorder.plan):
-        k = _run_episodes(Q, rng, first, count, curve["env_return"], curve["shaped_return"], curve["length"],
-                          curve["reached_goal"], m.obs_of, m.next_state, m.cum, m.reward, m.terminated,
-                          m.n_outcomes, m.draws, m.start_cum, m.draw_start, m.start_state, steps,
-                          phi_s, terminal_potential, shaping.scheme_id(scheme.name), algo.gamma, algo.alpha, algo.lr,
-                          trace_o, trace_a, trace_dq, k, sums)
-        if recorder.due(first + count):
-            recorder.record(first + count, int(curve["length"][:first + count].sum()),
-                            evaluation_.greedy_table_policy(Q), policy=lambda: {"Q": Q.copy()})
-        if on_progress is not None:
-            on_progress(first + count)
-    params = {"Q": Q}
-    if record:
-        params.update(trace_obs=trace_o[:k], trace_action=trace_a[:k], trace_dq=trace_dq[:k])
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params=params, evaluation=recorder.table(),
-                     diagnostics=diagnostics.means(sums, curve["length"]), snapshots=recorder.snapshots)
+    return driver.train(run, Compiled(run, model, terminal_potential, record), on_progress)
 
 
 def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, episodes: int,
@@ -200,56 +228,64 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
 
 
 def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0) -> RunResult:
+    """``Plain`` under the driver."""
+    return driver.train(run, Plain(run, terminal_potential), on_progress)
+
+
+class Plain(_Table):
     """Soft Q-learning as a plain loop over the env's ``gymnasium.make``: the oracle for the compiled
     loop and the trainer of finite envs without a tabular model. One Generator per run
     (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
-    env, scheme, algo, seed, episodes = run.env, run.scheme, run.algo, run.seed, run.episodes
-    pot = scheme.potential if scheme.name == "pbrs" else None
-    gym_env = run.env_spec.make(env)
-    n_obs, n_actions = gym_env.observation_space.n, gym_env.action_space.n
-    Q = np.zeros((n_obs, n_actions))
-    o, info = gym_env.reset(seed=seed)
-    rng = gym_env.unwrapped.np_random
-    if algo.q_init == "potential":
-        init = _state_potential(scheme, env)
-        Q += np.array([init(obs, {}) for obs in range(n_obs)])[:, None]  # phi per observation (info unknown)
-    probs, spare = np.empty(n_actions), np.empty(n_actions)
-    boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
-    add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
-    sums = diagnostics.zeros(episodes, run.evaluation.diagnostics)
-    code = shaping.scheme_id(scheme.name)
-    curve = zero_curve(episodes)
-    recorder = evaluation_.Recorder(run)
-    progress = Progress(episodes, on_progress)
-    for ep in range(episodes):
-        if ep:
-            o, info = gym_env.reset()
-        ret, shaped_ret, t = 0.0, 0.0, 0
-        phi = pot(o, info) if pot is not None else 0.0
-        while True:
-            v_o = boltzmann(Q, o, algo.alpha, probs)
-            a = sample(probs, rng.random())
-            o2, r, terminated, truncated, info = gym_env.step(a)
-            t += 1
-            v_next = 0.0 if terminated else boltzmann(Q, o2, algo.alpha, spare)
-            phi_next = terminal_potential if terminated else (pot(o2, info) if pot is not None else 0.0)
-            shaped, delta, _ = rule(code, float(r), algo.gamma, False, phi, phi_next, 0.0, 0.0, 0.0, Q[o, a], v_next)
-            if sums.shape[0]:
-                add(sums, ep, delta, v_o, entropy(Q, o, algo.alpha, probs, v_o), shaped - r)
-            Q[o, a] += algo.lr * delta
-            ret += r
-            shaped_ret += shaped
-            if terminated or truncated:
-                break
-            o, phi = o2, phi_next
-        set_row(curve, ep, ret, shaped_ret, t, terminated)
-        if recorder.due(ep + 1):
-            recorder.record(ep + 1, int(curve["length"][:ep + 1].sum()), evaluation_.greedy_table_policy(Q),
-                            policy=lambda: {"Q": Q.copy()})
-        progress.update(ep + 1)
-    gym_env.close()
-    return RunResult(curve=curve, env_steps=int(curve["length"].sum()), params={"Q": Q}, evaluation=recorder.table(),
-                     diagnostics=diagnostics.means(sums, curve["length"]), snapshots=recorder.snapshots)
+
+    def __init__(self, run, terminal_potential: float = 0.0):
+        env, scheme, algo = run.env, run.scheme, run.algo
+        self.run, self.terminal_potential = run, terminal_potential
+        self.pot = scheme.potential if _shapes(scheme) else None
+        self.gym_env = run.env_spec.make(env)
+        n_obs, n_actions = self.gym_env.observation_space.n, self.gym_env.action_space.n
+        self.Q = np.zeros((n_obs, n_actions))
+        self.obs, self.info = self.gym_env.reset(seed=run.seed)
+        self.rng = self.gym_env.unwrapped.np_random
+        if algo.q_init == "potential":
+            init = _state_potential(scheme, env)
+            self.Q += np.array([init(obs, {}) for obs in range(n_obs)])[:, None]  # phi per observation (info unknown)
+        self.probs, self.spare = np.empty(n_actions), np.empty(n_actions)
+
+    def segment(self, first, count, curve, sums):
+        algo, pot, gym_env, rng, Q, probs, spare = (self.run.algo, self.pot, self.gym_env, self.rng, self.Q,
+                                                    self.probs, self.spare)
+        terminal_potential = self.terminal_potential
+        boltzmann, sample, rule = boltzmann_row.py_func, sample_action.py_func, shaping.shaped_td.py_func
+        add, entropy = diagnostics.add.py_func, diagnostics.softmax_entropy.py_func
+        code = shaping.scheme_id(self.run.scheme.name)
+        for ep in range(first, first + count):
+            if ep:
+                self.obs, self.info = gym_env.reset()
+            o, info = self.obs, self.info
+            ret, shaped_ret, t = 0.0, 0.0, 0
+            phi = pot(o, info) if pot is not None else 0.0
+            while True:
+                v_o = boltzmann(Q, o, algo.alpha, probs)
+                a = sample(probs, rng.random())
+                o2, r, terminated, truncated, info = gym_env.step(a)
+                t += 1
+                v_next = 0.0 if terminated else boltzmann(Q, o2, algo.alpha, spare)
+                phi_next = terminal_potential if terminated else (pot(o2, info) if pot is not None else 0.0)
+                shaped, delta, _ = rule(code, float(r), algo.gamma, False, phi, phi_next, 0.0, 0.0, 0.0, Q[o, a],
+                                        v_next)
+                if sums.shape[0]:
+                    add(sums, ep, delta, v_o, entropy(Q, o, algo.alpha, probs, v_o), shaped - r)
+                Q[o, a] += algo.lr * delta
+                ret += r
+                shaped_ret += shaped
+                if terminated or truncated:
+                    break
+                o, phi = o2, phi_next
+            set_row(curve, ep, ret, shaped_ret, t, terminated)
+
+    def finish(self) -> dict:
+        self.gym_env.close()
+        return {}
 
 
 def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
@@ -280,3 +316,9 @@ def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
         "terminal_transitions": terminals,
         "terminal_potential": terminal_potential,
     }
+
+
+def equivalence_of(run) -> dict:
+    """``experiment=soft_q_equivalence`` on a built ``Run``: ``equivalence`` of its env, learner, seed,
+    episodes, terminal potential and scheme."""
+    return equivalence(run.env, run.algo, run.seed, run.episodes, run.scheme.terminal_potential, run.scheme)
