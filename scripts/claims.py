@@ -86,7 +86,7 @@ def sci(x: float) -> str:
     if abs(x) >= 0.01:
         return f"{x:.2g}"
     text = f"{x:.1e}".replace("e-0", "e-").replace("e+00", "")
-    return text[2:] if text.startswith("1.0e") else text
+    return "1" + text[3:] if text.startswith("1.0e") else text
 
 
 # --- the paper's claims --------------------------------------------------------------------------
