@@ -4,7 +4,7 @@ from hydra import compose as hydra_compose
 from hydra import initialize_config_dir
 
 import hydra_plugins.pba_bench_sweeper.pba_sweeper  # noqa: F401  (registers hydra/sweeper=pba)
-from pba_bench import build, cli
+from pba_bench import build, cli, schemes
 
 
 def compose(overrides: list[str]):
@@ -26,7 +26,8 @@ def algo_overrides(name: str) -> list[str]:
 
 # What a scheme needs where the env has none built in: DPBA and PIES an advice reward (one that
 # reads the action alone serves any env with Discrete actions).
-SCHEME_NEEDS = {name: ["scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"] for name in ("dpba", "pies")}
+SCHEME_NEEDS = {name: ["scheme.advice_reward=pba_bench.examples.advice_grids:grid_good"]
+                for name in schemes.needing("advice")}
 
 
 def scheme_overrides(name: str) -> list[str]:

@@ -72,7 +72,7 @@ def _validate_sb3(cfg) -> None:
         require(False, f"algo.hyperparams.{reserved[0]}", hyper[reserved[0]],
                 "policy, gamma, n_envs, normalize, seed and device are set by algo.policy, algo.gamma, algo.n_envs, "
                 "algo.normalize, seed and the CPU; n_timesteps by max_env_steps or budget=zoo")
-    by_learner = schemes.spec(cfg.scheme.name).applied_by == "learner"  # biased action selection (sb3_dqn's ahead)
+    by_learner = schemes.by_learner(cfg.scheme.name)  # biased action selection (sb3_dqn's ahead)
     require(not by_learner or int(hyper.get("n_steps", 1)) == 1, "algo.hyperparams.n_steps",
             hyper.get("n_steps"), f"1 with scheme={cfg.scheme.name} (the look-ahead target is a one-step target)")
     budget = cfg.get("max_env_steps")
