@@ -6,7 +6,8 @@
     python scripts/authors_code.py --check-resume  # each committed sweep resumes as complete (on a copy)
 
 Every run is an ordinary ``pba-bench -m`` sweep (resumable: rerunning trains only what is
-missing). Then ``ablation.md``/``.csv``, ``printout.md`` and ``figures.png`` are written, and the
+missing). Then ``ablation.md``/``.csv`` (BH-adjusted p per delta), ``printout.md`` and
+``printout_summary.csv`` (the printed mean against our interval, its verdict) and ``figures.png`` are written, and the
 MANIFEST (curves kept for the printout runs and the two baseline cells; the others pruned).
 """
 

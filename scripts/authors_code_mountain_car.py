@@ -7,7 +7,8 @@
 
 Every sweep is an ordinary ``pba-bench -m`` multirun (resumable: rerunning trains only what is
 missing). The notebook's own printed episodes are ``notebook_printout.csv`` (made by
-``scripts/notebook_printout.py`` from the notebook). Then ``printout.md``/``.csv`` and
+``scripts/notebook_printout.py`` from the notebook). Then ``printout.md``/``.csv``, ``printout_summary.csv``
+(each measure's verdict) and
 ``table1.md``/``.csv``, ``ablation.md``/``.csv`` (a: from paper_text, one switch on) and
 ``ablation_off.md``/``.csv`` (b: from authors_code, one switch off) are written, and the MANIFEST.
 """
