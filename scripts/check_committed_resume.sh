@@ -3,7 +3,8 @@
 # print "N of N runs already complete, skipped; launching 0" (a copy, because a resume rewrites the
 # sweep's multirun.yaml and report). Run after a change to configs, records or numerics.
 #   bash scripts/check_committed_resume.sh      (18 min for the 33 sweeps before the advice study's 10, measured;
-#   27.5 min for all 43 with the suite running beside it; packed studies are unpacked on their copies first)
+#   27.5 min for all 43 with the suite running beside it; 31.3 min for all 92, the suite's 28 included, sharing
+#   the cores; packed studies are unpacked on their copies first)
 set -euo pipefail
 cd "$(dirname "$0")/.."
 WORK=$(mktemp -d)
@@ -31,4 +32,5 @@ resume outputs/zoo_check/sb3_dqn env=cartpole,acrobot,mountain_car_v0 algo=sb3_d
 python scripts/authors_code.py --check-resume || status=1  # the authors'-code sweeps (outputs/authors_code)
 python scripts/authors_code_mountain_car.py --check-resume || status=1  # its mountain car (outputs/authors_code/mountain_car)
 bash scripts/advice.sh --check-resume || status=1  # DPBA and PIES (outputs/advice)
+bash scripts/suite.sh --check-resume || status=1  # the shaping suite's 28 sweeps, tuning included (outputs/suite)
 exit $status

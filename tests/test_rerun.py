@@ -104,10 +104,11 @@ def test_summaries_of_exact_analyses_agree_within_the_stated_tolerance():
 def test_a_learner_whose_first_episodes_depend_on_its_budget_is_rerun_whole_only():
     from pathlib import Path
 
-    from pba_bench import rerun
+    from pba_bench import packed, rerun
     from pba_bench.trainers import registry as algos
 
     assert [n for n, s in algos.ALGOS.items() if not s.prefix_reruns] == ["sb3_dqn"]  # its epsilon spans the budget
-    run_dir = next((Path(__file__).resolve().parents[1] / "outputs/suite/acrobot/sb3_dqn").glob("*seed=1"))
+    study = Path(__file__).resolve().parents[1] / "outputs/suite/acrobot/sb3_dqn"  # packed (runs.zip)
+    run_dir = study / next(name for name in packed.subfolders(study) if name.endswith("seed=1"))
     match, message = rerun.rerun(run_dir, episodes=3)  # refused before any training
     assert not match and "--episodes=3 is not allowed for algo=sb3_dqn" in message and "rerun it whole" in message

@@ -1,9 +1,0 @@
-- env=acrobot
-- algo=ac_nn
-- scheme=none
-- seed=2
-- eval_every=20
-- eval_episodes=10
-- algo.lr_actor=0.0001
-- algo.lr_critic=0.001
-- batch_size=20

@@ -1,8 +1,0 @@
-- env=acrobot
-- algo=sb3_ppo
-- scheme=none
-- seed=0
-- eval_every=20
-- eval_episodes=10
-- batch_size=5
-- batch_spec=/work/wt/outputs/suite/acrobot/sb3/.batches/0003.json

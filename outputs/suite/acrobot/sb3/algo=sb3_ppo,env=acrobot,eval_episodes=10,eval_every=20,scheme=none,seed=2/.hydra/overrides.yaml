@@ -1,7 +1,0 @@
-- env=acrobot
-- algo=sb3_ppo
-- scheme=none
-- seed=2
-- eval_every=20
-- eval_episodes=10
-- batch_size=5

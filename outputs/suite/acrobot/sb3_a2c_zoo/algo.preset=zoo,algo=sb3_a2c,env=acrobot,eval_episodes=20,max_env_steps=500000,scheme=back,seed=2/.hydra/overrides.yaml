@@ -1,7 +1,0 @@
-- env=acrobot
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=500000
-- scheme=back
-- seed=2
-- eval_episodes=20

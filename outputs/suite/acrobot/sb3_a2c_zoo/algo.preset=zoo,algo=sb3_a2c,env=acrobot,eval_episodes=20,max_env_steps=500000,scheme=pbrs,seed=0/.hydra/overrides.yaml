@@ -1,7 +1,0 @@
-- env=acrobot
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=500000
-- scheme=pbrs
-- seed=0
-- eval_episodes=20

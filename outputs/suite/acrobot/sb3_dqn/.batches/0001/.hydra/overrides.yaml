@@ -1,8 +1,0 @@
-- env=acrobot
-- algo=sb3_dqn
-- scheme=none
-- seed=1
-- eval_every=20
-- eval_episodes=10
-- batch_size=5
-- batch_spec=/work/main/outputs/suite/acrobot/sb3_dqn/.batches/0001.json

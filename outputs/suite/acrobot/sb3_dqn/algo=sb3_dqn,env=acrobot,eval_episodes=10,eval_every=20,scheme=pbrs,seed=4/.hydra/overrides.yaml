@@ -1,7 +1,0 @@
-- env=acrobot
-- algo=sb3_dqn
-- scheme=pbrs
-- seed=4
-- eval_every=20
-- eval_episodes=10
-- batch_size=5

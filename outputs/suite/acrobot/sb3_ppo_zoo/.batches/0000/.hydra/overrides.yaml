@@ -1,8 +1,0 @@
-- env=acrobot
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=250000
-- scheme=none
-- seed=0
-- eval_episodes=20
-- batch_spec=/work/main/outputs/suite/acrobot/sb3_ppo_zoo/.batches/0000.json

@@ -1,7 +1,0 @@
-- env=acrobot
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=250000
-- scheme=back
-- seed=4
-- eval_episodes=20

@@ -1,9 +1,0 @@
-- env=cartpole
-- algo=ac_nn
-- scheme=pbrs
-- seed=8
-- eval_every=40
-- eval_episodes=10
-- algo.lr_actor=0.0003
-- algo.lr_critic=0.001
-- batch_size=20

@@ -1,8 +1,0 @@
-- env=cartpole
-- algo=sb3_ppo
-- scheme=none
-- seed=1
-- eval_every=40
-- eval_episodes=10
-- batch_size=5
-- batch_spec=/work/wt/outputs/suite/cartpole/sb3/.batches/0004.json

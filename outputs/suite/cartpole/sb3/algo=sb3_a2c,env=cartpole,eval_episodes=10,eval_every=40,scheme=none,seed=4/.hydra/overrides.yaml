@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=sb3_a2c
-- scheme=none
-- seed=4
-- eval_every=40
-- eval_episodes=10
-- batch_size=5

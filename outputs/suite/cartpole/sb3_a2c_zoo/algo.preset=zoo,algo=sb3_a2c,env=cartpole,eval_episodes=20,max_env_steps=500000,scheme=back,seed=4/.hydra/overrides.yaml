@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=500000
-- scheme=back
-- seed=4
-- eval_episodes=20

@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=sb3_dqn
-- scheme=none
-- seed=3
-- eval_every=40
-- eval_episodes=10
-- batch_size=5

@@ -1,8 +1,0 @@
-- env=cartpole
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=100000
-- scheme=none
-- seed=1
-- eval_episodes=20
-- batch_spec=/work/main/outputs/suite/cartpole/sb3_ppo_zoo/.batches/0001.json

@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=100000
-- scheme=back
-- seed=2
-- eval_episodes=20

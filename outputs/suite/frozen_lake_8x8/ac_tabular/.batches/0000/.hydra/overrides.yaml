@@ -1,9 +1,0 @@
-- env=frozen_lake_8x8
-- algo=ac_tabular
-- scheme=none
-- seed=0
-- eval_every=300
-- eval_episodes=100
-- algo.lr_actor=0.5
-- algo.lr_critic=0.01
-- batch_spec=/work/wt/outputs/suite/frozen_lake_8x8/ac_tabular/.batches/0000.json

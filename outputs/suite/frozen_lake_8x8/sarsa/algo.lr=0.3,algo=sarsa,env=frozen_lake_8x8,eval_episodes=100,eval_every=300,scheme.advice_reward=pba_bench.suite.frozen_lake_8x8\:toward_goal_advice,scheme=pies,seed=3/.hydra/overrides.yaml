@@ -1,8 +1,0 @@
-- env=frozen_lake_8x8
-- algo=sarsa
-- scheme=pies
-- seed=3
-- eval_every=300
-- eval_episodes=100
-- algo.lr=0.3
-- scheme.advice_reward=pba_bench.suite.frozen_lake_8x8\:toward_goal_advice

@@ -1,9 +1,0 @@
-- env=frozen_lake_8x8
-- algo=soft_q
-- scheme=none
-- seed=0
-- eval_every=300
-- eval_episodes=100
-- algo.lr=0.1
-- algo.alpha=0.2
-- batch_spec=/work/wt/outputs/suite/frozen_lake_8x8/soft_q/.batches/0000.json

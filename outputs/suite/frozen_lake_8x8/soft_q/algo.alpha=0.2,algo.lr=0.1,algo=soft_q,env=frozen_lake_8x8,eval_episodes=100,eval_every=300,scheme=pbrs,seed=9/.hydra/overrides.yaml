@@ -1,8 +1,0 @@
-- env=frozen_lake_8x8
-- algo=soft_q
-- scheme=pbrs
-- seed=9
-- eval_every=300
-- eval_episodes=100
-- algo.lr=0.1
-- algo.alpha=0.2

@@ -1,7 +1,0 @@
-- env=mountain_car
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=100000
-- scheme=none
-- seed=0
-- eval_episodes=20

@@ -1,7 +1,0 @@
-- env=mountain_car
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=100000
-- scheme=pbrs
-- seed=1
-- eval_episodes=20

@@ -1,7 +1,0 @@
-- env=mountain_car
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=20000
-- scheme=none
-- seed=1
-- eval_episodes=20

@@ -1,9 +1,0 @@
-- env=mountain_car_v0
-- algo=ac_nn
-- scheme=ahead
-- seed=6
-- eval_every=30
-- eval_episodes=10
-- algo.lr_actor=0.0001
-- algo.lr_critic=0.001
-- batch_size=20

@@ -1,8 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_a2c
-- scheme=none
-- seed=2
-- eval_every=30
-- eval_episodes=10
-- batch_size=5
-- batch_spec=/work/wt/outputs/suite/mountain_car_v0/sb3/.batches/0002.json

@@ -1,7 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_a2c
-- scheme=back
-- seed=4
-- eval_every=30
-- eval_episodes=10
-- batch_size=5

@@ -1,7 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_a2c
-- algo.preset=zoo
-- max_env_steps=250000
-- scheme=pbrs
-- seed=2
-- eval_episodes=20

@@ -1,7 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_dqn
-- scheme=pbrs
-- seed=1
-- eval_every=30
-- eval_episodes=10
-- batch_size=5

@@ -1,8 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=250000
-- scheme=none
-- seed=1
-- eval_episodes=20
-- batch_spec=/work/main/outputs/suite/mountain_car_v0/sb3_ppo_zoo/.batches/0001.json

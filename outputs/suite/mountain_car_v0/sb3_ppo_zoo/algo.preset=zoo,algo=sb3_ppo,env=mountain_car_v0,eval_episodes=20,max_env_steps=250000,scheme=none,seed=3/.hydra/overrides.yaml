@@ -1,7 +1,0 @@
-- env=mountain_car_v0
-- algo=sb3_ppo
-- algo.preset=zoo
-- max_env_steps=250000
-- scheme=none
-- seed=3
-- eval_episodes=20

@@ -1,8 +1,0 @@
-- env=acrobot
-- algo=ac_nn
-- scheme=none
-- seed=100
-- algo.lr_actor=0.0001
-- algo.lr_critic=0.001
-- batch_size=12
-- batch_spec=/work/wt/outputs/suite/tuning/acrobot_ac_nn/.batches/0000.json

@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=ac_nn
-- scheme=none
-- seed=102
-- algo.lr_actor=0.0001
-- algo.lr_critic=0.003
-- batch_size=12

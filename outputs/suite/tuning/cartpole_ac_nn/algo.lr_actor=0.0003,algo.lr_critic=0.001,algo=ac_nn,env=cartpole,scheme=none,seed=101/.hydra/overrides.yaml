@@ -1,7 +1,0 @@
-- env=cartpole
-- algo=ac_nn
-- scheme=none
-- seed=101
-- algo.lr_actor=0.0003
-- algo.lr_critic=0.001
-- batch_size=12

@@ -1,7 +1,0 @@
-- env=frozen_lake_8x8
-- algo=ac_tabular
-- scheme=none
-- seed=100
-- algo.lr_actor=0.05
-- algo.lr_critic=0.01
-- batch_spec=/work/wt/outputs/suite/tuning/frozen_lake_8x8_ac_tabular/.batches/0000.json

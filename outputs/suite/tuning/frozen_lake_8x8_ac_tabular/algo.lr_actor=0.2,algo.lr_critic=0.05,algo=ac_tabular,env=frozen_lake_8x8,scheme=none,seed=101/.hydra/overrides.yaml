@@ -1,6 +1,0 @@
-- env=frozen_lake_8x8
-- algo=ac_tabular
-- scheme=none
-- seed=101
-- algo.lr_actor=0.2
-- algo.lr_critic=0.05

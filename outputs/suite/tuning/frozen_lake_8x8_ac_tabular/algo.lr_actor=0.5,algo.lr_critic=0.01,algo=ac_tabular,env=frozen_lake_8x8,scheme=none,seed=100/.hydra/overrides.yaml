@@ -1,6 +1,0 @@
-- env=frozen_lake_8x8
-- algo=ac_tabular
-- scheme=none
-- seed=100
-- algo.lr_actor=0.5
-- algo.lr_critic=0.01

@@ -1,6 +1,0 @@
-- env=frozen_lake_8x8
-- algo=q_learning
-- scheme=none
-- seed=100
-- algo.lr=0.03
-- batch_spec=/work/main/outputs/suite/tuning/frozen_lake_8x8_q_learning/.batches/0000.json

@@ -1,6 +1,0 @@
-- env=frozen_lake_8x8
-- algo=sarsa
-- scheme=none
-- seed=100
-- algo.lr=0.03
-- batch_spec=/work/main/outputs/suite/tuning/frozen_lake_8x8_sarsa/.batches/0000.json

@@ -1,5 +1,0 @@
-- env=frozen_lake_8x8
-- algo=sarsa
-- scheme=none
-- seed=102
-- algo.lr=0.03

@@ -1,7 +1,0 @@
-- env=frozen_lake_8x8
-- algo=soft_q
-- scheme=none
-- seed=100
-- algo.lr=0.1
-- algo.alpha=0.01
-- batch_spec=/work/wt/outputs/suite/tuning/frozen_lake_8x8_soft_q/.batches/0000.json

@@ -1,6 +1,0 @@
-- env=frozen_lake_8x8
-- algo=soft_q
-- scheme=none
-- seed=101
-- algo.lr=0.1
-- algo.alpha=0.01

@@ -1,7 +1,0 @@
-- env=mountain_car_v0
-- algo=ac_nn
-- scheme=none
-- seed=102
-- algo.lr_actor=0.003
-- algo.lr_critic=0.003
-- batch_size=12
