@@ -30,9 +30,6 @@ budget: episodes                   # episodes | zoo (the RL Zoo entry's n_timest
 max_env_steps: null                # a step budget (SB3 learners): env steps summed over algo.n_envs, not episodes
 
 hydra:
-  callbacks:
-    report:  # at the end of a multirun: runs.csv, convergence table, comparisons, figures
-      _target_: pba_bench.report.callback.ReportCallback
   run:
     dir: outputs/runs/${now:%Y-%m-%d_%H-%M-%S}_${task}_${env.name}_${scheme.name}_seed${seed}
   sweep:

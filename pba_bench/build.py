@@ -4,7 +4,7 @@ back to today's form.
 A run record (``config.yaml``) is a ``record`` block, then the resolved task config. The block
 holds the numerics version of the code that computed the run (its ``AlgoSpec``'s), the package
 version, the SHA-256 of the config's YAML, so that a truncated or edited file is told from a
-complete one, the CPU it ran on and, for a learner whose spec has one, its code's fingerprint. Reading a record (``read_recorded``, ``read_recorded_data``) migrates legacy forms (records
+complete one, the CPU it ran on and the SHA-256 of each user module the run calls (``pba_bench.fingerprint``). Reading a record (``read_recorded``, ``read_recorded_data``) migrates legacy forms (records
 from before versioning have no block) and gives every key added since at its schema default,
 which by the rule in ``pba_bench.config`` reproduces the behaviour from before the key.
 """
@@ -20,8 +20,9 @@ from typing import Any
 
 import numpy as np
 from omegaconf import DictConfig, OmegaConf
+from omegaconf.errors import OmegaConfBaseException
 
-from pba_bench import __version__, config, files, machine, potentials, tasks
+from pba_bench import __version__, config, files, fingerprint, machine, potentials, tasks
 from pba_bench.config import require
 from pba_bench.envs import registry
 from pba_bench.errors import ConfigError, DamagedRunError
@@ -44,26 +45,36 @@ def numerics_version(cfg: DictConfig | dict) -> int:
     return algos.spec(cfg["algo"]["name"]).numerics_version
 
 
-def fingerprint(cfg) -> str | None:
-    """What identifies the code of a config's learner beyond its numerics version (its spec's
-    ``fingerprint``: a user's module's SHA-256), or None."""
-    algo = algos.spec(cfg["algo"]["name"])
-    return algo.fingerprint(config.plain(cfg)) if algo.fingerprint else None
-
-
 def _digest(body: str) -> str:
     return hashlib.sha256(body.encode()).hexdigest()
 
 
+def recorded_data(cfg) -> dict:
+    """The resolved config as a run records it: plain data, the potential keys its run never reads
+    as null (``fingerprint.unused_keys``: they are no part of what it computed)."""
+    data = config.data(cfg)
+    for key in fingerprint.unused_keys(data):
+        group, leaf = key.split(".")
+        if leaf in data.get(group, {}):
+            data[group][leaf] = None
+    return data
+
+
 def record_text(cfg: DictConfig) -> str:
-    """The ``config.yaml`` text of a run: its ``record`` block, then the resolved config."""
-    body = files.yaml_text(config.data(cfg))
+    """The ``config.yaml`` text of a run: its ``record`` block, then the resolved config
+    (``recorded_data``). The block holds the SHA-256 of every user module the run calls
+    (``fingerprint.modules``)."""
+    body = files.yaml_text(recorded_data(cfg))
     record = {"numerics_version": numerics_version(cfg), "package_version": __version__,
-              "config_sha256": _digest(body), "cpu": machine.cpu_model()}
-    learner = fingerprint(cfg)
-    if learner is not None:
-        record["learner_sha256"] = learner
+              "config_sha256": _digest(body), "cpu": machine.cpu_model(), "modules": fingerprint.modules(cfg)}
     return files.yaml_text({RECORD_KEY: record}) + body
+
+
+def config_digest(path: Path) -> str | None:
+    """The ``config_sha256`` of a run record's block (None for a record made before it had one)."""
+    data = files.read_record_file(path, files.yaml_data)
+    record = data.get(RECORD_KEY) if isinstance(data, dict) else None
+    return record.get("config_sha256") if isinstance(record, dict) else None
 
 
 def read_recorded_data(path: Path) -> tuple[dict, dict]:
@@ -85,13 +96,36 @@ def read_recorded_data(path: Path) -> tuple[dict, dict]:
                                   f"{', '.join(sorted(RECORD_FIELDS - record.keys()))})")
         if record["config_sha256"] != _digest(files.yaml_text(data)):
             raise DamagedRunError(f"{files.CONFIG} does not match its record's checksum (truncated or edited)")
-    try:
-        data = upgraded(data)
-        if any("${" in str(v) for group in data.values() if isinstance(group, dict) for v in group.values()):
-            data = OmegaConf.to_container(OmegaConf.create(data), resolve=True)  # defaults that read other keys
-        return data, record
-    except Exception as exc:  # keys missing or of the wrong kind: not a config this code wrote
-        raise DamagedRunError(f"{files.CONFIG} unreadable (not a run config: {type(exc).__name__})") from None
+    _check_shape(data)
+    data = upgraded(data)
+    if any("${" in str(v) for group in data.values() if isinstance(group, dict) for v in group.values()):
+        try:  # schema defaults that read other keys (never the record's own values: see _check_shape)
+            data = OmegaConf.to_container(OmegaConf.create(data), resolve=True)
+        except OmegaConfBaseException as exc:
+            raise DamagedRunError(f"{files.CONFIG} unreadable (a default reads a key it lacks: "
+                                  f"{type(exc).__name__})") from None
+    return data, record
+
+
+def _strings_in(data) -> list[str]:
+    if isinstance(data, dict):
+        return [s for v in data.values() for s in _strings_in(v)]
+    if isinstance(data, list):
+        return [s for v in data for s in _strings_in(v)]
+    return [data] if isinstance(data, str) else []
+
+
+def _check_shape(data: dict) -> None:
+    """``DamagedRunError`` unless recorded data is a run config this code wrote: env, algo and
+    scheme groups with a name each, and no interpolation (``${...}``, e.g. ``${oc.env:SECRET}``): a
+    record is stored resolved, and is read as data, never resolved again."""
+    for group in ("env", "algo", "scheme"):
+        if not isinstance(data.get(group), dict) or not isinstance(data[group].get("name"), str):
+            raise DamagedRunError(f"{files.CONFIG} unreadable (not a run config: no {group}.name)")
+    hidden = next((s for s in _strings_in(data) if "${" in s), None)
+    if hidden is not None:
+        raise DamagedRunError(f"{files.CONFIG} holds an interpolation ({hidden!r}): a run's record is resolved data, "
+                              "so this file was not written by pba-bench; refused (it is never resolved)")
 
 
 def read_recorded(path: Path) -> tuple[DictConfig, dict]:
@@ -203,9 +237,10 @@ def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
         if need == "exact_analysis":
             require(env_spec.exact_analysis is not None, "env", env.name,
                     f"one of {[n for n, s in registry.ENVS.items() if s.exact_analysis]} for experiment={cfg.task}")
-        elif not (env_spec.tabular_model and env_spec.tabular_model(env)):
-            raise ConfigError(f"{registry.describe(env)} is not allowed: {tasks.NEED_TEXT[need]} for "
-                              f"experiment={cfg.task}")
+        else:
+            if not (env_spec.tabular_model and env_spec.tabular_model(env)):
+                raise ConfigError(f"{registry.describe(env)} is not allowed: {tasks.NEED_TEXT[need]} for "
+                                  f"experiment={cfg.task}")
     env, scheme, algo = to_objects(cfg)
     require(cfg.scheme.lookback_start == "zero" or env_spec.first_advice_action is not None, "scheme.lookback_start",
             cfg.scheme.lookback_start, f"zero for {registry.describe(env)} (start_up is the gridworld's phi(start, up))")

@@ -24,10 +24,8 @@ from omegaconf.errors import OmegaConfBaseException
 from tqdm import tqdm
 
 from hydra_plugins.pba_bench_sweeper.pba_sweeper import PbaSweeper
-from pba_bench import build, config, files
-from pba_bench import runner
+from pba_bench import build, config, console, files, lease, runner, sweeper
 from pba_bench.errors import ConfigError, PbaBenchError
-from pba_bench.sweeper import SWEEP_SIZE_ENV
 
 _INT_RANGE = re.compile(r"^(\d+)-(\d+)$")
 RANGE_KEYS = ("seed",)  # integer keys whose values may be written as inclusive ranges a-b
@@ -60,6 +58,9 @@ def rewrite_ranges(argv: list[str]) -> list[str]:
                 lo, hi = int(m.group(1)), int(m.group(2))
                 if lo > hi:
                     raise ConfigError(f"{key}={value} is not allowed: a range a-b needs a <= b")
+                if hi - lo + 1 > sweeper.MAX_JOBS:
+                    raise ConfigError(f"{key}={value} is not allowed: a range of {hi - lo + 1:,} values; a sweep "
+                                      f"runs at most {sweeper.MAX_JOBS:,} jobs")
                 items.extend(str(i) for i in range(lo, hi + 1))
             arg = f"{key}={','.join(items)}"
         out.append(arg)
@@ -67,11 +68,6 @@ def rewrite_ranges(argv: list[str]) -> list[str]:
 
 
 def _progress_name(cfg: DictConfig) -> str:
-    hc = HydraConfig.get()
-    if hc.mode == RunMode.MULTIRUN:
-        total = os.environ.get(SWEEP_SIZE_ENV)
-        k = hc.job.num + 1
-        return f"[{k}/{total}] {hc.job.override_dirname or hc.job.name}" if total else f"[{k}] {hc.job.override_dirname}"
     if cfg.task != "train":
         return f"experiment {cfg.task} ({cfg.env.name})"
     return f"{cfg.env.name} {cfg.scheme.name} {cfg.algo.name} seed={cfg.seed}"
@@ -84,8 +80,8 @@ def task(cfg: DictConfig) -> dict | list[dict]:
     # A single run reports an error in one line here. In a sweep it stays an exception: Hydra
     # records the job as failed, the other jobs go on, and the sweeper reports it in one line.
     with one_line_errors() if hc.mode == RunMode.RUN else contextlib.nullcontext():
-        if cfg.batch_spec:
-            return _run_packed(cfg.batch_spec)  # its members' configs were resolved by the sweeper
+        if cfg.batch_spec or hc.mode == RunMode.MULTIRUN:  # every job of a sweep is a spec the sweeper wrote
+            return _run_packed(sweeper.spec_path(Path(hc.sweep.dir), str(cfg.batch_spec)))
         cfg = build.with_presets(cfg, hc.overrides.task)
         run_dir = Path(hc.runtime.output_dir)
         show_bar = cfg.progress and hc.mode == RunMode.RUN and cfg.task == "train"
@@ -119,12 +115,17 @@ def one_line_errors() -> Iterator[None]:
     sys.exit(2)
 
 
-def _run_packed(spec_path: str) -> list[dict]:
-    """A packed job: train the runs its spec lists, printing ``[k/N] run: summary`` for each."""
-    if not Path(spec_path).is_file():
-        raise ConfigError(f"batch_spec={spec_path} is not allowed: it is set by the sweeper on a packed job (the "
-                          "file listing its runs); leave it unset")
-    spec = json.loads(Path(spec_path).read_text())
+def _run_packed(spec_path: Path) -> list[dict]:
+    """A sweep's job: train the runs its spec lists, under its sweep's lease (a job whose sweep is
+    gone writes nothing, and a job process beside a dead owner ends), printing ``[k/N] run: summary``."""
+    if not spec_path.is_file():
+        raise ConfigError(f"batch_spec={spec_path.stem} is not allowed: no such job spec in {spec_path.parent} "
+                          "(the sweeper sets it on each job of a sweep and removes it after); leave it unset")
+    spec = json.loads(spec_path.read_text())
+    ticket = lease.Ticket(**spec["ticket"]) if spec.get("ticket") else None
+    if ticket is not None:
+        ticket.watch()  # first: a job process that finds its owner gone must end, not wait for work
+        ticket.check()
     members = [(config.plain(m["config"]), Path(m["run_dir"]), list(m["overrides"])) for m in spec["members"]]
 
     def announce(i: int, summary: dict) -> None:
@@ -132,7 +133,7 @@ def _run_packed(spec_path: str) -> list[dict]:
         print(f"[{m['index']}/{spec['total']}] {Path(m['run_dir']).name}: "
               f"{runner.one_line(summary, m['config']['env']['name'])}", flush=True)
 
-    return runner.run_batch(members, announce)
+    return runner.run_batch(members, announce, ticket)
 
 
 def one_line_error(exc: BaseException) -> str:
@@ -169,17 +170,6 @@ def pin_threads_for_launcher(argv: list[str]) -> None:
     if any(a.startswith("hydra/launcher=") and a.split("=", 1)[1] != "basic" for a in argv):
         for var in THREAD_VARS:
             os.environ.setdefault(var, "1")
-
-
-def use_working_folder_modules() -> None:
-    """Let ``env.id=my_module:MyEnv-v0`` and ``scheme.potential=my_module:phi`` import from the folder
-    pba-bench runs in, as ``python -m`` would (a console script's path lacks it), in workers too."""
-    cwd = os.getcwd()
-    if cwd not in sys.path:
-        sys.path.insert(0, cwd)
-    paths = os.environ.get("PYTHONPATH", "").split(os.pathsep)
-    if cwd not in paths:
-        os.environ["PYTHONPATH"] = os.pathsep.join([cwd, *[p for p in paths if p]])
 
 
 HELP_EXAMPLES = (
@@ -259,7 +249,7 @@ def main(argv: list[str] | None = None) -> None:
     if "--help" in argv or "-h" in argv:
         print(help_text())
         return
-    use_working_folder_modules()
+    console.use_working_folder_modules()
     build.register_configs()
     # Hydra finds plugins by scanning the `hydra_plugins` namespace, which an editable install
     # (setuptools' import-hook finder) hides from it; registering explicitly works for any install.
@@ -267,7 +257,7 @@ def main(argv: list[str] | None = None) -> None:
     # Let Hydra raise instead of printing stripped tracebacks, so that every config mistake,
     # whether Hydra or we catch it, reaches the user as one line.
     os.environ["HYDRA_FULL_ERROR"] = "1"
-    with one_line_errors():
+    with console.commands("pba-bench"), one_line_errors():
         argv = rewrite_ranges(argv)
         pin_threads_for_launcher(argv)
         sys.argv = [sys.argv[0] if sys.argv else "pba-bench", *argv]

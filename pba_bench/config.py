@@ -13,6 +13,8 @@ from __future__ import annotations
 
 import importlib.util
 import math
+import os
+from pathlib import PurePosixPath
 from dataclasses import dataclass, field
 from typing import Any
 
@@ -207,6 +209,30 @@ def require(ok: bool, key: str, value: Any, allowed: str) -> None:
         raise ConfigError(f"{key}={value} is not allowed: {allowed}")
 
 
+EPISODE_BYTES = 256  # what one episode's curve row and bookkeeping take in memory, at most
+
+
+def _memory_bytes() -> int:
+    try:
+        return os.sysconf("SC_PHYS_PAGES") * os.sysconf("SC_PAGE_SIZE")
+    except (ValueError, OSError, AttributeError):
+        return 16 * 2**30
+
+
+def max_episodes() -> int:
+    """The largest ``episodes`` whose curve fits in this machine's memory (``EPISODE_BYTES`` each)."""
+    return _memory_bytes() // EPISODE_BYTES
+
+
+def safe_name(name: Any) -> bool:
+    """Whether ``name`` keeps a sweep's folder inside ``outputs/sweeps/``: a non-empty relative path
+    without a ``..`` part."""
+    text = str(name)
+    parts = PurePosixPath(text).parts
+    return bool(text.strip()) and not text.startswith(("/", "~")) and ".." not in parts and parts != (".",) \
+        and "\\" not in text
+
+
 def validate(cfg: DictConfig) -> None:
     """Raise ``ConfigError`` for the first out-of-range value of a composed config's own keys, the
     ones every run has; the env's keys, the spaces, the algo's keys and the potentials are checked
@@ -215,6 +241,11 @@ def validate(cfg: DictConfig) -> None:
     require(0 <= cfg.seed <= SEED_MAX, "seed", cfg.seed, f"an integer in [0, {SEED_MAX}] (numpy's legacy "
              "seeding, which Stable-Baselines3 uses, takes 32 bits)")
     require(cfg.episodes >= 1, "episodes", cfg.episodes, "an integer >= 1")
+    require(cfg.episodes <= max_episodes(), "episodes", cfg.episodes,
+            f"an integer in [1, {max_episodes():,}] (a run keeps ~{EPISODE_BYTES} bytes per episode in memory; this "
+            f"machine has {_memory_bytes() / 2**30:.0f} GiB)")
+    require(safe_name(cfg.get("name", "default")), "name", cfg.get("name"),
+            "a relative folder name under outputs/sweeps/ (not empty, not absolute, no '..' part)")
     require(cfg.batch_size >= 1, "batch_size", cfg.batch_size, "an integer >= 1")
     require(cfg.budget in BUDGETS, "budget", cfg.budget, f"one of {list(BUDGETS)}")
     require(cfg.max_env_steps is None or cfg.max_env_steps >= 1, "max_env_steps", cfg.max_env_steps,

@@ -34,6 +34,10 @@ class DamagedRunError(PbaBenchError, ValueError):
     """A run folder's record is damaged: the message names the file and what is wrong with it."""
 
 
+class SummaryMismatchError(DamagedRunError):
+    """A run's summary says other than its curve gives: one of them was edited, neither is trusted."""
+
+
 class JobFailedError(PbaBenchError):
     """Jobs of a sweep failed or were killed; the runs of the other jobs are kept."""
 
@@ -44,3 +48,15 @@ class LearnerError(PbaBenchError):
 
 class EvalError(PbaBenchError):
     """A run ``pba-bench-eval`` cannot play: no saved policy, not a training run, not a grid for a policy map."""
+
+
+class SweepBusyError(PbaBenchError):
+    """Another live sweep holds the sweep folder's lease (``pba_bench.lease``): the message names it."""
+
+
+class LeaseLostError(PbaBenchError):
+    """A job's sweep no longer holds its folder's lease (it died, was interrupted or was taken over)."""
+
+
+class ReportError(PbaBenchError):
+    """A sweep's runs finished but its report could not be written (the message says why)."""

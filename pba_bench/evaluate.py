@@ -22,7 +22,7 @@ from pathlib import Path
 import gymnasium as gym
 import numpy as np
 
-from pba_bench import build, files
+from pba_bench import build, console, files
 from pba_bench.errors import ConfigError, DamagedRunError, EvalError
 from pba_bench.trainers import evaluation, saved
 
@@ -47,7 +47,7 @@ def load_run(run_dir: Path, snapshot: int | None = None):
     """(the run's ``Run`` from its recorded config, a ``RunResult`` holding its saved policy);
     ``EvalError`` naming what is missing."""
     try:
-        cfg, _ = build.read_recorded(run_dir / files.CONFIG)
+        cfg, record = build.read_recorded(run_dir / files.CONFIG)
         run = build.make_run(cfg)
     except (ConfigError, DamagedRunError) as exc:
         raise EvalError(f"{run_dir}: {exc}") from None
@@ -62,7 +62,9 @@ def load_run(run_dir: Path, snapshot: int | None = None):
         raise EvalError(f"{run_dir}: no saved policy ({saved.POLICY} or {', '.join(saved.OWN_FILES)}); train the run "
                         "again with save_policy=true")
     try:
-        return run, saved.as_result(saved.load(run_dir, snapshot))
+        # a run recorded with module fingerprints saved its policy with a marker; older ones did not
+        owner = record.get("config_sha256") if "modules" in record else None
+        return run, saved.as_result(saved.load(run_dir, snapshot, owner))
     except DamagedRunError as exc:
         raise EvalError(str(exc)) from None
 
@@ -200,6 +202,12 @@ def main(argv: list[str] | None = None) -> None:
 
         if importlib.util.find_spec("moviepy") is None:
             parser.error("--video needs moviepy (and pygame for the classic tasks): pip install -e \".[inspect]\"")
+    console.use_working_folder_modules()
+    with console.commands("pba-bench-eval"):
+        _evaluate_all(parser, args)
+
+
+def _evaluate_all(parser: argparse.ArgumentParser, args: argparse.Namespace) -> None:
     dirs = run_dirs(args.paths)
     if not dirs:
         parser.error(f"no runs (folders with {files.CONFIG} and {files.SUMMARY}) at or below "

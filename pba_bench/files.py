@@ -7,6 +7,7 @@ A run directory holds ``config.yaml`` (resolved), Hydra's ``.hydra/``, ``curve.c
 from __future__ import annotations
 
 import gzip
+import hashlib
 import io
 import json
 import os
@@ -124,9 +125,30 @@ def _json_object(data: bytes) -> dict:
     return obj
 
 
+SUMMARY_DIGEST = "summary_sha256"  # the summary's own checksum (timing left out: it never repeats)
+
+
+def summary_digest(summary: dict) -> str:
+    """SHA-256 of a summary's canonical JSON, its timing and its own checksum left out."""
+    body = {k: v for k, v in summary.items() if k not in ("timing", SUMMARY_DIGEST)}
+    return hashlib.sha256(json.dumps(body, sort_keys=True).encode()).hexdigest()
+
+
+def write_summary(run_dir: Path, summary: dict) -> dict:
+    """Write ``summary.json`` with its checksum (last of a run's files: it marks the run complete); the summary written."""
+    sealed = {**summary, SUMMARY_DIGEST: summary_digest(summary)}
+    write_json(Path(run_dir) / SUMMARY, sealed)
+    return sealed
+
+
 def read_summary(run_dir: Path) -> dict:
-    """The run's ``summary.json`` as a dict; ``DamagedRunError`` if missing or damaged."""
-    return read_record_file(Path(run_dir) / SUMMARY, _json_object)
+    """The run's ``summary.json`` as a dict; ``DamagedRunError`` if missing, damaged, or not matching
+    its checksum (edited; summaries written before checksums have none, and are checked against
+    their curve instead: ``sweep.check_against_curve``)."""
+    summary = read_record_file(Path(run_dir) / SUMMARY, _json_object)
+    if SUMMARY_DIGEST in summary and summary[SUMMARY_DIGEST] != summary_digest(summary):
+        raise DamagedRunError(f"{SUMMARY} does not match its checksum (edited)")
+    return summary
 
 
 def curve_path(run_dir: Path) -> Path:

@@ -17,8 +17,10 @@ from __future__ import annotations
 import contextlib
 import os
 import shutil
+import stat
 import tempfile
 import zipfile
+import zlib
 from collections.abc import Iterator
 from pathlib import Path, PurePosixPath
 
@@ -29,42 +31,69 @@ _FIXED_TIME = (1980, 1, 1, 0, 0, 0)  # zip's earliest date: no file's mtime gets
 
 
 def archive_for(path: Path) -> tuple[Path, PurePosixPath] | None:
-    """(the archive, ``path``'s place inside it) if ``path`` is a packed study or lies inside one, else None."""
+    """(the archive, ``path``'s place inside it) if ``path`` is a packed study or a run inside one, else None.
+
+    Only a study's own archive counts: ``path/runs.zip`` itself, or, for a path that is not a folder
+    on disk, the nearest folder above it whose ``runs.zip`` holds files under it. A ``runs.zip`` in
+    a parent of a folder that exists is someone else's file, never read for it nor unpacked over it.
+    """
     path = Path(path).absolute()
-    for study in (path, *path.parents):
+    if (path / ARCHIVE).is_file():
+        return path / ARCHIVE, PurePosixPath(".")
+    if path.exists():
+        return None
+    for study in path.parents:
         archive = study / ARCHIVE
         if archive.is_file():
-            return archive, PurePosixPath(path.relative_to(study).as_posix())
+            inside = PurePosixPath(path.relative_to(study).as_posix())
+            zf, members = _members(archive, inside)
+            zf.close()
+            return (archive, inside) if members else None
     return None
+
+
+def _is_link(member: zipfile.ZipInfo) -> bool:
+    return stat.S_ISLNK(member.external_attr >> 16)
 
 
 def _members(archive: Path, inside: PurePosixPath) -> tuple[zipfile.ZipFile, list[zipfile.ZipInfo]]:
     """The open archive and its members at or below ``inside``; ``DamagedRunError`` if unreadable or
-    a member would land outside the study."""
+    a member could land outside the study (an absolute name, ``..``, a symbolic link)."""
     try:
         zf = zipfile.ZipFile(archive)
-    except (OSError, zipfile.BadZipFile) as exc:
-        raise DamagedRunError(f"{archive} unreadable ({type(exc).__name__})") from None
+    except (OSError, zipfile.BadZipFile, EOFError) as exc:
+        raise DamagedRunError(f"{archive} unreadable ({type(exc).__name__}: {exc})") from None
     prefix = "" if str(inside) == "." else f"{inside}/"
     members = [m for m in zf.infolist() if m.filename.startswith(prefix) and not m.is_dir()]
     for m in members:
         name = PurePosixPath(m.filename)
-        if name.is_absolute() or ".." in name.parts:
+        if name.is_absolute() or ".." in name.parts or _is_link(m):
             zf.close()
-            raise DamagedRunError(f"{archive} holds {m.filename}, outside its study")
+            raise DamagedRunError(f"{archive} holds {m.filename}{' (a symbolic link)' if _is_link(m) else ''}, "
+                                  "which could write outside its study: not a pba-bench archive, refused")
     return zf, members
+
+
+def _write_member(zf: zipfile.ZipFile, member: zipfile.ZipInfo, target: Path, archive: Path) -> None:
+    """One member's bytes into ``target`` (never through a symbolic link), its CRC checked."""
+    target.parent.mkdir(parents=True, exist_ok=True)
+    try:
+        fd = os.open(target, os.O_WRONLY | os.O_CREAT | os.O_TRUNC | os.O_NOFOLLOW, 0o644)
+        with zf.open(member) as src, os.fdopen(fd, "wb") as out:
+            shutil.copyfileobj(src, out)  # zipfile checks the CRC as the last bytes are read
+    except (zipfile.BadZipFile, zlib.error, EOFError) as exc:
+        raise DamagedRunError(f"{archive} is damaged: member {member.filename} ({type(exc).__name__}: {exc})") from None
 
 
 def extract(archive: Path, dest: Path, inside: PurePosixPath = PurePosixPath(".")) -> int:
     """Write the archive's files at or below ``inside`` under ``dest``, at their paths relative to
-    ``inside``; their number."""
+    ``inside``; their number. ``DamagedRunError`` naming the archive and member if one is damaged
+    (what was written before it stays: extract into a fresh folder, as ``unpack`` does)."""
     zf, members = _members(archive, inside)
+    dest = Path(dest)
     with zf:
         for m in members:
-            target = Path(dest) / PurePosixPath(m.filename).relative_to(inside)
-            target.parent.mkdir(parents=True, exist_ok=True)
-            with zf.open(m) as src, open(target, "wb") as out:
-                shutil.copyfileobj(src, out)
+            _write_member(zf, m, dest / PurePosixPath(m.filename).relative_to(inside), archive)
     return len(members)
 
 
@@ -94,23 +123,37 @@ def pack(study: Path) -> int:
 
 
 def unpack(study: Path) -> int:
-    """Extract ``study/runs.zip`` into ``study`` (overwriting what an interrupted unpack left), then
-    remove it; the number of files. A study that is not packed is left alone (0)."""
-    archive = Path(study) / ARCHIVE
+    """Extract ``study/runs.zip`` into ``study``, then remove it; the number of files. Every member is
+    first written and CRC-checked in a staging folder inside the study, then moved into place, so a
+    damaged archive changes nothing (``DamagedRunError`` naming the member) and an interrupted unpack
+    leaves the archive, which readers prefer, and no half-written file. Not packed: left alone (0)."""
+    study = Path(study)
+    archive = study / ARCHIVE
     if not archive.is_file():
         return 0
-    n = extract(archive, Path(study))
+    for stale in study.glob(".unpacking.*"):  # a killed unpack's: the archive is still the truth
+        shutil.rmtree(stale, ignore_errors=True)
+    staging = study / f".unpacking.{os.getpid()}"
+    try:
+        n = extract(archive, staging)
+        for path in sorted(p for p in staging.rglob("*") if p.is_file()):
+            target = study / path.relative_to(staging)
+            target.parent.mkdir(parents=True, exist_ok=True)
+            if target.is_symlink():
+                target.unlink()
+            os.replace(path, target)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
     archive.unlink()
     return n
 
 
-def unpack_around(path: Path) -> tuple[Path, int] | None:
-    """Unpack the packed study that ``path`` is, or lies inside: (the study, files unpacked), or None."""
-    found = archive_for(path)
-    if found is None:
+def unpack_own(study: Path) -> int | None:
+    """Unpack ``study``'s own archive (``study/runs.zip``) to resume into it: the files unpacked, or
+    None if it has none. An archive in a folder above it is never touched."""
+    if not (Path(study) / ARCHIVE).is_file():
         return None
-    study = found[0].parent
-    return study, unpack(study)
+    return unpack(study)
 
 
 @contextlib.contextmanager

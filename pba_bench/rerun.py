@@ -26,7 +26,7 @@ import sys
 import tempfile
 from pathlib import Path
 
-from pba_bench import build, files, machine, packed, runner
+from pba_bench import build, console, files, machine, packed, runner
 from pba_bench.errors import PbaBenchError
 from pba_bench.trainers import registry as algos
 
@@ -37,7 +37,14 @@ def _first_rows(csv: bytes, k: int) -> bytes:
 
 
 def _without_timing(summary: dict) -> dict:
-    return {k: v for k, v in summary.items() if k != "timing"}
+    return {k: v for k, v in summary.items() if k not in ("timing", files.SUMMARY_DIGEST)}
+
+
+def _summary_differs(stored: dict, got: dict) -> list[str]:
+    """The keys of the stored summary whose value a retrain does not give again (timing and the
+    checksum aside; keys a later version adds are not in an older summary, so not compared)."""
+    got = json.loads(json.dumps(got))
+    return sorted(k for k, v in _without_timing(stored).items() if k in got and not agree(v, got[k]))
 
 
 def agree(a, b, rtol: float = 0.0, atol: float = 0.0) -> bool:
@@ -82,6 +89,7 @@ def _rerun(run_dir: Path, folder: Path, episodes: int | None) -> tuple[bool, str
             within = f"floats within {build.EXACT_RTOL:g} relative" if exact else "bit for bit"
             return True, f"{run_dir}: summary.json matches ({within}, timing aside)"
         return False, f"{run_dir}: summary.json DIFFERS from the stored one"
+    stored_summary = files.read_summary(folder)  # damaged or edited: named before any training
     algo = algos.spec(cfg.algo.name)
     if episodes is not None and episodes < int(cfg.episodes) and not algo.prefix_reruns:
         return False, (f"{run_dir}: --episodes={episodes} is not allowed for algo={algo.name}: its first episodes "
@@ -97,9 +105,13 @@ def _rerun(run_dir: Path, folder: Path, episodes: int | None) -> tuple[bool, str
     stored_eval = folder / files.EVAL
     compare_eval = episodes is None and stored_eval.is_file()  # evaluation points depend on the budget
     with tempfile.TemporaryDirectory() as tmp:
-        runner.run(cfg, Path(tmp))
+        got_summary = runner.run(cfg, Path(tmp))
         got = (Path(tmp) / files.CURVE).read_bytes()
         eval_matches = not compare_eval or (Path(tmp) / files.EVAL).read_bytes() == stored_eval.read_bytes()
+    if episodes is None:  # the stored summary must be what the retrain gives, not just the curve
+        differs = _summary_differs(stored_summary, got_summary)
+        if differs:
+            return False, f"{run_dir}: summary.json DIFFERS from what the retrain gives ({', '.join(differs)})"
     digest = hashlib.sha256(got).hexdigest()[:16]
     what = "curve.csv" if episodes is None else f"curve.csv (first {cfg.episodes} episodes)"
     if compare_eval:
@@ -134,17 +146,24 @@ def main(argv: list[str] | None = None) -> None:
     args = parser.parse_args(argv)
     if args.episodes is not None and args.episodes < 1:
         parser.error(f"--episodes={args.episodes} is not allowed: an integer >= 1")
+    console.use_working_folder_modules()
+    with console.commands("pba-bench-rerun"):
+        sys.exit(0 if _rerun_all(args.run_dirs, args.episodes) else 1)
+
+
+def _rerun_all(run_dirs: list[Path], episodes: int | None) -> bool:
+    """Rerun each folder, printing one line each; whether all matched."""
     ok = True
-    for run_dir in args.run_dirs:
+    for run_dir in run_dirs:
         try:
-            match, message = rerun(run_dir, args.episodes)
+            match, message = rerun(run_dir, episodes)
         except PbaBenchError as exc:  # a damaged record, a config this code rejects: one line, go on
             match, message = False, f"{run_dir}: cannot rerun: {exc}"
         except Exception as exc:  # anything else in a user's folder: say what failed, keep going
             match, message = False, f"{run_dir}: cannot rerun ({type(exc).__name__}: {exc})"
         ok &= match
-        print(message)
-    sys.exit(0 if ok else 1)
+        print(message, flush=True)
+    return ok
 
 
 if __name__ == "__main__":

@@ -3,13 +3,15 @@
 from __future__ import annotations
 
 import shutil
+import sys
 import time
 from collections.abc import Callable
 from pathlib import Path
 
 from omegaconf import DictConfig
 
-from pba_bench import build, config, files, metrics, sweep, tasks, tensorboard_log
+from pba_bench import build, config, console, files, lease, metrics, sweep, tasks, tensorboard_log
+from pba_bench.errors import LearnerError
 from pba_bench.envs import registry
 from pba_bench.trainers import saved
 from pba_bench.trainers.run import Run
@@ -60,15 +62,14 @@ def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timin
     if result.diagnostics:
         files.write_atomic(run_dir / files.DIAGNOSTICS, files.curve_csv_text(result.diagnostics))
     if run.config.get("save_policy", True):
-        saved.write(run_dir, result)
+        saved.write(run_dir, result, build.config_digest(run_dir / files.CONFIG))
     if run.config.get("logger", "none") == "tensorboard":
         tensorboard_log.write(run_dir, run, result)
     summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result), result.env_steps,
                                                                  result.episode_end_steps), **evaluated,
                **extra, "timing": {"wall_s": wall, "steps_per_s": result.env_steps / wall if wall > 0 else None,
                                    **(extra_timing or {})}}
-    files.write_json(run_dir / files.SUMMARY, summary)
-    return summary
+    return files.write_summary(run_dir, summary)
 
 
 def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
@@ -76,60 +77,97 @@ def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | Non
     write the run directory; returns the summary written."""
     run = build.make_run(cfg)
     run_dir = _prepare(cfg, run_dir)
-    tic = time.perf_counter()
     if run.task == "train":
-        result = run.algo_spec.train(run, on_progress)
+        tic = time.perf_counter()
+        result = _learner_code(lambda: run.algo_spec.train(run, on_progress))
         return _finish(run_dir, run, result, time.perf_counter() - tic)
+    return run_task(run, run_dir)
+
+
+def run_task(run: Run, run_dir: Path) -> dict:
+    """An experiment's ``Run`` (not training): its summary, written into the prepared ``run_dir``."""
+    tic = time.perf_counter()
     summary = {"task": run.task, **tasks.spec(run.task).execute(run)}
     summary["timing"] = {"wall_s": time.perf_counter() - tic, "steps_per_s": None}
-    files.write_json(run_dir / files.SUMMARY, summary)
-    return summary
+    return files.write_summary(run_dir, summary)
+
+
+def _learner_code(train: Callable[[], RunResult | list[RunResult]]):
+    """``train()``, with a learner's ``sys.exit`` turned into the error it is (a run that exits
+    early has no result: it must not end a sweep as a success)."""
+    try:
+        return train()
+    except SystemExit as exc:
+        if console.terminated():  # the signal's, on its way out
+            raise
+        raise LearnerError(f"the learner called sys.exit({exc.code!r}) during training: a learner returns its "
+                           "result, it does not exit") from None
 
 
 def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
-              announce: Callable[[int, dict], None] | None = None) -> list[dict]:
-    """Train packed runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
+              announce: Callable[[int, dict], None] | None = None, ticket: lease.Ticket | None = None) -> list[dict]:
+    """Train a sweep job's runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
 
     Each member is (resolved config, run directory, its overrides). Members of a lockstep learner
     (its spec's ``batch_trainer``) train together in one call and must agree on all but its
-    ``batchable_keys`` (``BatchMismatchError`` naming the key otherwise, before any work); the others
-    run one after another. Each directory also gets the ``.hydra/`` record a solo run would have
-    (``config.yaml``, ``overrides.yaml``).
+    ``batchable_keys`` (``BatchMismatchError`` naming the key otherwise, before any work); each is
+    written as soon as it finishes. The others, experiments among them, run one after another.
+    Each directory also gets the ``.hydra/`` record a solo run would have (``config.yaml``,
+    ``overrides.yaml``). With a ``ticket``, nothing is written once its sweep's lease is lost.
     """
     runs = [build.make_run(cfg) for cfg, _, _ in members]
-    sweep.check_batch([cfg for cfg, _, _ in members])
+    if runs[0].task == "train":  # an experiment is a job of its own
+        sweep.check_batch([cfg for cfg, _, _ in members])
+    guard = ticket.check if ticket is not None else (lambda: None)
     dirs = []
     for cfg, run_dir, overrides in members:
+        guard()
         run_dir = _prepare(cfg, run_dir)
         (run_dir / ".hydra").mkdir(exist_ok=True)
         files.write_atomic(run_dir / ".hydra" / "config.yaml", files.yaml_text(config.data(cfg)))
         files.write_atomic(run_dir / ".hydra" / "overrides.yaml", files.yaml_text(list(overrides)))
         dirs.append(run_dir)
-    summaries = []
-    if runs[0].algo_spec.lockstep:
+    summaries: dict[int, dict] = {}
+
+    def done(i: int, result: RunResult, wall: float, timing: dict | None = None) -> None:
+        guard()
+        summaries[i] = _finish(dirs[i], runs[i], result, wall, timing)
+        if announce:
+            announce(i, summaries[i])
+
+    if runs[0].task == "train" and runs[0].algo_spec.lockstep:
         episodes = runs[0].episodes
         tenth = max(1, episodes // 10)
         tic = time.perf_counter()
 
-        def progress(done: int) -> None:  # a batch runs for minutes: say how far its slowest run is
-            if done % tenth == 0 and done < episodes:
-                print(f"  batch of {len(members)} runs: {done}/{episodes} episodes done by every run "
+        def progress(n_done: int) -> None:  # a batch runs for minutes: say how far its slowest run is
+            if n_done % tenth == 0 and n_done < episodes:
+                print(f"  batch of {len(members)} runs: {n_done}/{episodes} episodes done by every run "
                       f"({time.perf_counter() - tic:.0f}s)", flush=True)
 
-        results = runs[0].algo_spec.train_batch(runs, progress)
-        wall = time.perf_counter() - tic
-        for i, (run_dir, run, result) in enumerate(zip(dirs, runs, results)):
-            summaries.append(_finish(run_dir, run, result, wall, {"batch_size": len(members)}))
+        try:
+            _learner_code(lambda: runs[0].algo_spec.train_batch(
+                runs, progress, lambda i, result: done(i, result, time.perf_counter() - tic,
+                                                       {"batch_size": len(members)})))
+        except BaseException:
+            left = [d.name for i, d in enumerate(dirs) if i not in summaries]
+            if left:
+                print(f"pba-bench: a lockstep batch stopped with {len(left)} of its {len(dirs)} runs unfinished; "
+                      f"rerunning the sweep retrains them from their start: {', '.join(left)}", file=sys.stderr,
+                      flush=True)
+            raise
+        return [summaries[i] for i in range(len(dirs))]
+    for i, (cfg, run) in enumerate(zip((m[0] for m in members), runs)):
+        if run.task != "train":
+            guard()
+            summaries[i] = run_task(run, dirs[i])
             if announce:
-                announce(i, summaries[-1])
-        return summaries
-    for i, (run, run_dir) in enumerate(zip(runs, dirs)):
+                announce(i, summaries[i])
+            continue
         tic = time.perf_counter()
-        result = run.algo_spec.train(run)
-        summaries.append(_finish(run_dir, run, result, time.perf_counter() - tic))
-        if announce:
-            announce(i, summaries[-1])
-    return summaries
+        result = _learner_code(lambda: run.algo_spec.train(run))
+        done(i, result, time.perf_counter() - tic)
+    return [summaries[i] for i in range(len(dirs))]
 
 
 def one_line(summary: dict, env_name: str | None = None) -> str:

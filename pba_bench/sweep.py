@@ -12,8 +12,9 @@ from pathlib import Path
 
 from omegaconf import DictConfig, OmegaConf
 
-from pba_bench import build, files
-from pba_bench.errors import BatchMismatchError, DamagedRunError, SweepMismatchError
+from pba_bench import build, config, files, fingerprint, metrics
+from pba_bench.envs import registry as envs
+from pba_bench.errors import BatchMismatchError, DamagedRunError, SummaryMismatchError, SweepMismatchError
 from pba_bench.trainers import registry as algos
 from pba_bench.trainers.result import columns_for
 
@@ -29,6 +30,10 @@ def result_config(cfg: DictConfig | dict) -> dict:
     data.pop(build.RECORD_KEY, None)
     for key in NON_RESULT_KEYS:
         data.pop(key, None)
+    for key in fingerprint.unused_keys(data):  # recorded as null: no part of what the run computed
+        group, leaf = key.split(".")
+        if isinstance(data.get(group), dict):
+            data[group] = {k: v for k, v in data[group].items() if k != leaf}
     return data
 
 
@@ -80,6 +85,29 @@ def check_summary(summary: dict, cfg: DictConfig) -> None:
         raise DamagedRunError(f"{files.SUMMARY} says {summary['episodes']} episodes, the config {cfg.episodes}")
 
 
+# What a summary derives from its curve alone, with the env's convergence rule (a step budget's
+# env_steps also counts unfinished episodes, and env_steps_to_converge needs every env's steps).
+DERIVED_KEYS = ("episodes", "mean_return_first_100", "success_rate_last_50", "mean_return_last_10", "converged",
+                "episodes_to_converge")
+
+
+def check_against_curve(summary: dict, curve, cfg) -> None:
+    """``DamagedRunError`` unless the summary's statistics are what its curve (a table, as read)
+    gives: a curve or summary edited in value but not in shape is caught here."""
+    columns = {c: curve[c].to_numpy() for c in curve.columns if c != "episode"}
+    env_spec = envs.spec(cfg.env.name)
+    derived = metrics.summarize(columns, env_spec.convergence(env_spec.schema(**config.data(cfg.env)), columns))
+    if cfg.get("max_env_steps") is None and "env_steps" in summary:
+        derived_keys = (*DERIVED_KEYS, "env_steps")
+    else:
+        derived_keys = DERIVED_KEYS
+    for key in derived_keys:
+        if key in summary and key in derived and summary[key] != derived[key] and \
+                not (isinstance(summary[key], float) and summary[key] != summary[key] and derived[key] != derived[key]):
+            raise SummaryMismatchError(f"{files.SUMMARY} says {key}={summary[key]!r}, its {files.CURVE} gives "
+                                       f"{derived[key]!r} (one of them was edited)")
+
+
 def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
     """``DamagedRunError`` naming the first damaged part of a finished run of ``cfg``."""
     check_summary(summary, cfg)
@@ -93,6 +121,7 @@ def _check_record(run_dir: Path, cfg: DictConfig, summary: dict) -> None:
     if len(curve) != episodes or curve.isna().to_numpy().any() or \
             curve["episode"].tolist() != list(range(1, episodes + 1)):
         raise DamagedRunError(f"{files.CURVE} has {len(curve)} rows or gaps, expected episodes 1..{episodes}")
+    check_against_curve(summary, curve, cfg)
 
 
 def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
@@ -120,12 +149,13 @@ def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
             f"(package {record['package_version']}); this code computes algo={cfg.algo.name} with version "
             f"{build.numerics_version(cfg)}, so its numbers would differ. Choose a new name=... for this "
             "sweep, or pass resume=false to retrain it in place")
-    learner = build.fingerprint(cfg)
-    if learner is not None and record.get("learner_sha256") != learner:
+    changed = fingerprint.changed(record, fingerprint.modules(cfg))
+    if changed:
+        shown = ", ".join(f"{k}={fingerprint._get(cfg, k)}" for k in changed)
         raise SweepMismatchError(
-            f"{run_dir} holds a complete run trained by another version of algo.train={cfg.algo.train} (its "
-            f"module's SHA-256 was {str(record.get('learner_sha256'))[:12]}..., it is {learner[:12]}... now); choose "
-            "a new name=... for this sweep, or pass resume=false to retrain it in place")
+            f"{run_dir} holds a complete run made with another version of the code it calls ({shown}: its "
+            "module's file changed since); choose a new name=... for this sweep, or pass resume=false to retrain "
+            "it in place")
     diff = differing_keys(stored, result_config(cfg))
     if diff:
         flat_stored, flat_wanted = flatten(stored), flatten(result_config(cfg))

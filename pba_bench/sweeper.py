@@ -12,9 +12,12 @@ shell that calls ``run``.
 from __future__ import annotations
 
 import copy
+import dataclasses
 import itertools
+import math
 import os
 import re
+import shutil
 import sys
 from pathlib import Path
 from typing import Any
@@ -27,10 +30,8 @@ from hydra.core.utils import JobStatus
 from hydra.types import HydraContext
 from omegaconf import DictConfig, OmegaConf, open_dict
 
-from pba_bench import build, config, files, packed, sweep
-from pba_bench.errors import JobFailedError, PbaBenchError
-
-SWEEP_SIZE_ENV = "PBA_SWEEP_SIZE"  # set for the jobs, so that each can print [k/N]
+from pba_bench import build, config, files, lease, packed, reaper, sweep
+from pba_bench.errors import ConfigError, JobFailedError, NoRunsError, PbaBenchError, ReportError
 
 
 def expand(overrides: list[Override]) -> list[list[str]]:
@@ -46,6 +47,10 @@ def expand(overrides: list[Override]) -> list[list[str]]:
             choices[key] = [f"{key}={value}" for value in override.sweep_string_iterator()]
         else:
             choices[key] = [f"{key}={override.get_value_element_as_str()}"]
+    size = math.prod(len(values) for values in choices.values())
+    if size > MAX_JOBS:
+        raise ConfigError(f"this sweep has {size:,} jobs ({' x '.join(str(len(v)) for v in choices.values())}); "
+                          f"at most {MAX_JOBS:,} are allowed: sweep fewer values")
     return [list(job) for job in itertools.product(*choices.values())]
 
 
@@ -158,39 +163,88 @@ class Composer:
         return config.plain(cfg), run_dir
 
 
+MAX_JOBS = 100_000  # a sweep larger than this is a typo (seed=0-1000000), refused before it is expanded
+
+
+def _unique(jobs: list[list[str]]) -> list[list[str]]:
+    """The jobs in order, each once (``seed=0-3,2`` names seed 2 twice: it trains once)."""
+    seen: set[tuple[str, ...]] = set()
+    return [job for job in jobs if not (tuple(job) in seen or seen.add(tuple(job)))]
+
+
+def is_cluster(launcher_cfg: DictConfig) -> bool:
+    """Whether the launcher runs jobs on other machines (Slurm), not as processes beside this one."""
+    return "slurm" in str(launcher_cfg.get("_target_", "")).lower()
+
+
+def spawns_workers(launcher_cfg: DictConfig) -> bool:
+    """Whether the launcher runs jobs in worker processes on this machine (joblib's, submitit_local's)."""
+    target = str(launcher_cfg.get("_target_", ""))
+    return not is_cluster(launcher_cfg) and "BasicLauncher" not in target
+
+
 def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, params: dict[str, str],
         max_batch_size: int | None, arguments: list[str]) -> list:
-    """Run a multirun: validate every job, skip complete runs, pack, launch; the launchers' returns."""
+    """Run a multirun: validate every job, take the sweep folder's lease, skip complete runs, pack,
+    launch, then write the report; the launchers' returns."""
     config.validate_sweep(sweep_config.hydra)
     parser = OverridesParser.create(config_loader=hydra_context.config_loader)
-    all_jobs = expand(parser.parse_overrides([f"{k}={v}" for k, v in params.items()] + list(arguments)))
-    pending = []  # (overrides, composed task config, run directory)
+    all_jobs = _unique(expand(parser.parse_overrides([f"{k}={v}" for k, v in params.items()] + list(arguments))))
+    if len(all_jobs) > 1000:
+        print(f"pba-bench: composing and validating {len(all_jobs)} jobs", flush=True)
     composer = Composer(hydra_context, sweep_config)
     composed = []
     for job in all_jobs:
         cfg, run_dir = composer.compose(job)
         cfg = build.with_presets(cfg, job)
+        if cfg.batch_spec:
+            sweep_only = "it is set by the sweeper on each job of a sweep (the name of the file listing its runs)"
+            raise ConfigError(f"batch_spec={cfg.batch_spec} is not allowed: {sweep_only}; leave it unset")
         build.check(cfg)
         composed.append((job, cfg, run_dir))
+    sweep_dir = Path(sweep_config.hydra.sweep.dir)
+    owner = lease.Lease(sweep_dir)
+    ticket = owner.acquire(local=not is_cluster(sweep_config.hydra.launcher))
+    workers = reaper.Reaper()
+    if spawns_workers(sweep_config.hydra.launcher):
+        workers.start()
+    try:
+        returns = _launch(composed, sweep_config, sweep_dir, launcher, max_batch_size, ticket)
+    finally:
+        owner.release()
+        workers.stop()
+    write_report(sweep_dir)
+    return returns
+
+
+def _launch(composed: list, sweep_config: DictConfig, sweep_dir: Path, launcher: Any, max_batch_size: int | None,
+            ticket: lease.Ticket) -> list:
+    """The part of ``run`` that holds the lease: resume, pack, launch, clean up its own specs."""
     # A committed study kept as one archive (pba_bench.packed) becomes folders again to resume into.
-    unpacked = packed.unpack_around(Path(sweep_config.hydra.sweep.dir))
+    unpacked = packed.unpack_own(sweep_dir)
     if unpacked is not None:
-        print(f"pba-bench: unpacked {unpacked[1]} files of {unpacked[0] / packed.ARCHIVE} to resume into it", flush=True)
+        print(f"pba-bench: unpacked {unpacked} files of {sweep_dir / packed.ARCHIVE} to resume into it", flush=True)
+    pending = []  # (overrides, composed task config, run directory)
     for job, cfg, run_dir in composed:
         reason = sweep.incomplete_reason(run_dir, cfg) if cfg.resume else sweep.NOT_STARTED
         if reason is not None:
             if reason != sweep.NOT_STARTED:
                 print(f"pba-bench: repairing {run_dir.resolve()}: {reason}", flush=True)
             pending.append((list(job), cfg, run_dir.resolve()))
-    skipped = len(all_jobs) - len(pending)
+    skipped = len(composed) - len(pending)
     if skipped:
-        print(f"pba-bench: {skipped} of {len(all_jobs)} runs already complete, skipped; "
+        print(f"pba-bench: {skipped} of {len(composed)} runs already complete, skipped; "
               f"launching {len(pending)}", flush=True)
-    sweep_dir = Path(sweep_config.hydra.sweep.dir)
-    sweep_dir.mkdir(parents=True, exist_ok=True)
     OmegaConf.save(sweep_config, sweep_dir / "multirun.yaml")
-    jobs = pack(pending, sweep_dir.resolve() / ".batches", local_workers(sweep_config.hydra.launcher))
-    os.environ[SWEEP_SIZE_ENV] = str(len(jobs))
+    spec_dir = sweep_dir.resolve() / SPECS
+    try:
+        jobs = pack(pending, spec_dir, local_workers(sweep_config.hydra.launcher), ticket)
+        return _launch_jobs(jobs, launcher, max_batch_size)
+    finally:
+        remove_specs(spec_dir, ticket.token)
+
+
+def _launch_jobs(jobs: list[list[str]], launcher: Any, max_batch_size: int | None) -> list:
     batch = max_batch_size or max(1, len(jobs))
     returns, failures = [], []
     for start in range(0, len(jobs), batch):
@@ -208,6 +262,28 @@ def run(hydra_context: HydraContext, sweep_config: DictConfig, launcher: Any, pa
         raise JobFailedError(f"{len(failures)} of {len(jobs)} jobs failed (above); the runs of the other jobs "
                              "are kept: fix the cause and rerun the same command to train what is missing")
     return returns
+
+
+def write_report(sweep_dir: Path) -> None:
+    """The sweep's report in its folder, and one line with the paths written; ``ReportError`` (a
+    non-zero exit) if it cannot be written — the runs are kept, ``pba-bench-report`` retries it."""
+    from pba_bench.report import report
+
+    try:
+        out = report([sweep_dir], sweep_dir)
+    except NoRunsError:
+        print(f"pba-bench: no training runs in {sweep_dir}: no report", flush=True)
+        return
+    except PbaBenchError as exc:
+        raise ReportError(f"the sweep's runs are complete but its report failed: {exc}; run pba-bench-report "
+                          f"{sweep_dir} once the cause is fixed") from None
+    except OSError as exc:
+        raise ReportError(f"the sweep's runs are complete but its report could not be written ({exc.strerror or exc}: "
+                          f"{exc.filename or sweep_dir}); run pba-bench-report {sweep_dir} once the cause is fixed") from None
+    for problem in out["problems"]:
+        print(f"pba-bench-report: note: {problem}", flush=True)
+    shown = ", ".join(str(p) for p in out["outputs"] if p.suffix in (".md", ".png"))
+    print(f"pba-bench: report of {out['runs']} runs: {shown}", flush=True)
 
 
 HIDDEN_OVERRIDES = ("batch_spec=", "hydra.sweep.subdir=")  # the sweeper's own, not the user's
@@ -269,35 +345,65 @@ def local_workers(launcher_cfg: DictConfig) -> int:
     return n_jobs if n_jobs > 0 else max(1, (os.cpu_count() or 1) + 1 + n_jobs)
 
 
-def pack(pending: list, spec_dir: Path, workers: int = 1) -> list[list[str]]:
-    """The jobs to launch: each group of compatible training runs (``sweep.batch_key``), in chunks
-    of at most ``batch_size``, becomes one job whose spec file lists its runs; a ``batch_size`` of
-    1 or an experiment launches as an ordinary job. A group that would fill fewer chunks than the
-    launcher's ``workers`` is split into that many (still at most ``batch_size`` each): a resumed
-    sweep with a few missing runs, or a ``batch_size`` above the sweep's size, uses every core."""
+SPECS = ".batches"  # a sweep folder's job specs, one JSON file per job, while its sweep runs
+_SPEC_NAME = re.compile(r"^job-[0-9a-f]{8}-[0-9]{4,}$")
+
+
+def spec_name(token: str, number: int) -> str:
+    """A job spec's name: the lease token's first 8 hex digits and the job's number (no path, so an
+    override ``batch_spec=<name>`` is safe whatever the sweep folder's path holds)."""
+    return f"job-{token[:8]}-{number:04d}"  # "job-": a value Hydra never reads as a number (9565581e-0000)
+
+
+def spec_path(sweep_dir: Path, name: str) -> Path:
+    """The spec file ``batch_spec=<name>`` names in ``sweep_dir``; ``ConfigError`` for anything the
+    sweeper would not have written."""
+    if not _SPEC_NAME.match(str(name)):
+        raise ConfigError(f"batch_spec={name} is not allowed: it is set by the sweeper on each job of a sweep "
+                          "(the name of the file listing its runs); leave it unset")
+    return Path(sweep_dir) / SPECS / f"{name}.json"
+
+
+def remove_specs(spec_dir: Path, token: str) -> None:
+    """Delete this sweep's own specs and job folders (its token's); older ones, committed with a
+    study, stay as they are."""
+    if spec_dir.is_dir():
+        for old in spec_dir.glob(f"job-{token[:8]}-*"):
+            shutil.rmtree(old) if old.is_dir() else old.unlink(missing_ok=True)
+        if not any(spec_dir.iterdir()):
+            spec_dir.rmdir()
+
+
+def pack(pending: list, spec_dir: Path, workers: int = 1, ticket: lease.Ticket | None = None) -> list[list[str]]:
+    """The jobs to launch, each a spec file listing its runs (and the lease ``ticket`` they write
+    under): each group of compatible training runs (``sweep.batch_key``) in chunks of at most
+    ``batch_size``; a ``batch_size`` of 1 or an experiment is a job of one run. A group that would fill
+    fewer chunks than the launcher's ``workers`` is split into that many (still at most
+    ``batch_size`` each): a resumed sweep with a few missing runs, or a ``batch_size`` above the
+    sweep's size, uses every core."""
+    token = ticket.token if ticket is not None else "0" * 16
     groups: dict = {}
     for index, (job, cfg, run_dir) in enumerate(pending, start=1):
         key = sweep.batch_key(cfg) if cfg.batch_size > 1 else None
         groups.setdefault(key if key is not None else f"solo:{index}", []).append((index, job, cfg, run_dir))
-    if spec_dir.is_dir():
-        for old in [*spec_dir.glob("*.json"), *spec_dir.glob("*.yaml")]:  # .yaml: written before JSON specs
-            old.unlink()
-    jobs = []
+    chunks = []
     for key, members in groups.items():
         if key.startswith("solo:"):
-            jobs.append(members[0][1])
+            chunks.append(members)
             continue
         # Interleave, so that every chunk gets a mix of schemes and the parallel jobs take about
         # equally long (look-ahead agents cost one more forward pass per step); a run's results
         # do not depend on its batch-mates.
         n_chunks = max(-(-len(members) // members[0][2].batch_size), min(workers, len(members)))
-        for c in range(n_chunks):
-            chunk = members[c::n_chunks]
-            spec_dir.mkdir(parents=True, exist_ok=True)
-            name = f"{len(jobs):04d}"
-            spec = {"total": len(pending), "members": [
-                {"index": i, "run_dir": str(d), "overrides": j, "config": config.data(c)}
-                for i, j, c, d in chunk]}
-            files.write_json(spec_dir / f"{name}.json", spec)  # JSON: a 2,000-run sweep's specs parse in ms
-            jobs.append([*chunk[0][1], f"batch_spec={spec_dir / name}.json", f"hydra.sweep.subdir=.batches/{name}"])
+        chunks.extend(members[c::n_chunks] for c in range(n_chunks))
+    chunks.sort(key=lambda chunk: chunk[0][0])  # the sweep's order: [k/N] counts as the user typed it
+    jobs = []
+    for chunk in chunks:
+        spec_dir.mkdir(parents=True, exist_ok=True)
+        name = spec_name(token, len(jobs))
+        spec = {"total": len(pending), "ticket": None if ticket is None else dataclasses.asdict(ticket),
+                "members": [{"index": i, "run_dir": str(d), "overrides": j, "config": config.data(c)}
+                            for i, j, c, d in chunk]}
+        files.write_json(spec_dir / f"{name}.json", spec)  # JSON: a 2,000-run sweep's specs parse in ms
+        jobs.append([*chunk[0][1], f"batch_spec={name}", f"hydra.sweep.subdir={SPECS}/{name}"])
     return jobs

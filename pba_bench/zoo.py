@@ -16,7 +16,6 @@ what SB3's constructors take, as the Zoo's ``ExperimentManager`` does.
 
 from __future__ import annotations
 
-import ast
 import functools
 import importlib.metadata
 import importlib.util
@@ -25,7 +24,7 @@ from dataclasses import dataclass, field
 from pathlib import Path
 from typing import Any
 
-from pba_bench import files
+from pba_bench import files, literal
 from pba_bench.config import require
 from pba_bench.errors import ConfigError
 
@@ -78,25 +77,9 @@ def entries(algo_name: str) -> dict[str, dict]:
     return files.yaml_data(hyperparams_file(algo_name).read_text())
 
 
-def _literal(text: str, key: str) -> Any:
-    """A Python literal the Zoo writes as a string: ``dict(a=1, b=[2])`` or ``{'a': 1}``, evaluated
-    with nothing in scope but ``dict`` and ``torch.nn`` (as ``nn``) for activation classes."""
-    import torch.nn as nn
-
-    try:
-        tree = ast.parse(text, mode="eval")
-    except SyntaxError:
-        raise ConfigError(f"{key}={text!r} is not allowed: not a Python expression") from None
-    names = {n.id for n in ast.walk(tree) if isinstance(n, ast.Name)} - {"dict", "nn"}
-    if names or any(isinstance(n, ast.Attribute) and not (isinstance(n.value, ast.Name) and n.value.id == "nn")
-                    for n in ast.walk(tree)):
-        raise ConfigError(f"{key}={text!r} is not allowed: only dict(...), literals and nn.<Module> may appear")
-    return eval(compile(tree, key, "eval"), {"__builtins__": {}, "dict": dict, "nn": nn})
-
-
 def _normalize(value: Any, env_id: str) -> bool | dict:
     if isinstance(value, str):  # the Zoo's "{'norm_obs': False, 'norm_reward': True}"
-        value = _literal(value, f"normalize of the Zoo's {env_id}")
+        value = literal.parse(value, f"normalize of the Zoo's {env_id}")
     return value if isinstance(value, dict) else bool(value)
 
 
@@ -167,7 +150,7 @@ def linear_schedule(initial: float):
 
 def constructor_kwargs(hyperparams: dict) -> dict:
     """SB3 constructor arguments from ``algo.hyperparams`` as the Zoo writes them: ``lin_<x>``
-    schedules, ``policy_kwargs`` strings evaluated (``dict`` and ``nn`` only), ``train_freq`` lists
+    schedules, ``policy_kwargs`` strings parsed into data (``pba_bench.literal``: never evaluated), ``train_freq`` lists
     as tuples."""
     out = dict(hyperparams)
     for key in SCHEDULES:
@@ -179,7 +162,7 @@ def constructor_kwargs(hyperparams: dict) -> dict:
             except ValueError:
                 raise ConfigError(f"algo.hyperparams.{key}={value} is not allowed: a number or lin_<number>") from None
     if isinstance(out.get("policy_kwargs"), str):
-        out["policy_kwargs"] = _literal(out["policy_kwargs"], "algo.hyperparams.policy_kwargs")
+        out["policy_kwargs"] = literal.parse(out["policy_kwargs"], "algo.hyperparams.policy_kwargs")
     if isinstance(out.get("train_freq"), list):
         out["train_freq"] = tuple(out["train_freq"])
     return out

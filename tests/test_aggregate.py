@@ -60,6 +60,7 @@ def test_a_task_whose_rule_counts_successes_scores_1_at_its_registered_reward_th
 def test_a_folder_without_runs_is_one_line_not_a_traceback(tmp_path, capsys):
     import pytest
 
+    (tmp_path / "none").mkdir()  # a folder without runs (a missing one: "no such folder", test_reliability.py)
     with pytest.raises(SystemExit) as stop:
         aggregate.main([str(tmp_path / "none"), "--out", str(tmp_path / "out")])
     err = capsys.readouterr().err.strip()

@@ -26,7 +26,7 @@ LAYERS = [
     ("core", ("pba_bench.config", "pba_bench.schemes", "pba_bench.tasks", "pba_bench.potentials", "pba_bench.shaping",
               "pba_bench.exact",
               "pba_bench.metrics", "pba_bench.files", "pba_bench.packed", "pba_bench.machine", "pba_bench.zoo",
-              "pba_bench.errors",
+              "pba_bench.errors", "pba_bench.console", "pba_bench.lease", "pba_bench.reaper", "pba_bench.literal", "pba_bench.fingerprint",
               "pba_bench")),
 ]
 

@@ -113,11 +113,10 @@ def test_rerun_names_each_damaged_run_in_one_line(reference, tmp_path, name):
     assert len(lines) == len(runs)
     for run_dir, line in zip(runs, lines):
         assert line.startswith(f"{run_dir}: ")
-    if name == "summary.json":  # a rerun compares curves: a damaged summary does not stop it
-        assert all("matches bit for bit" in line for line in lines) and proc.returncode == 0
-    else:
-        assert proc.returncode == 1
-        assert all(name in line for line in lines[:len(KINDS)]), lines
+    # a rerun checks the summary as well as the curve: every damaged file is named, the intact run matches
+    assert proc.returncode == 1
+    assert all(name in line for line in lines[:len(KINDS)]), lines
+    assert "matches bit for bit" in lines[-1]
 
 
 @pytest.mark.parametrize("name", FILES)

@@ -69,7 +69,7 @@ def test_the_record_holds_the_sha256_of_the_learners_module(tmp_path, monkeypatc
     train = _learner(tmp_path, monkeypatch)
     _run(tmp_path, train)
     digest = hashlib.sha256((tmp_path / "my_learner.py").read_bytes()).hexdigest()
-    assert f"  learner_sha256: {digest}\n" in (tmp_path / "run" / files.CONFIG).read_text()
+    assert f"    algo.train: {digest}\n" in (tmp_path / "run" / files.CONFIG).read_text()
 
 
 @pytest.mark.parametrize("ret, message", [

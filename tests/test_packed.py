@@ -9,7 +9,7 @@ import zipfile
 import pytest
 
 from pba_bench import packed
-from pba_bench.errors import DamagedRunError
+from pba_bench.errors import DamagedRunError, NoRunsError
 from pba_bench.report.collect import collect
 
 SWEEP = ["-m", "scheme=none,back", "seed=0-1", "episodes=4", "name=s"]
@@ -95,5 +95,5 @@ def test_an_interrupted_unpack_is_finished_by_the_next_one_and_a_damaged_archive
     assert _files(folder) == before
     packed.pack(folder)
     (folder / packed.ARCHIVE).write_bytes(b"not a zip")
-    with pytest.raises(DamagedRunError, match=f"{packed.ARCHIVE} unreadable"):
+    with pytest.raises(NoRunsError, match=f"{packed.ARCHIVE} unreadable"):
         collect([folder])

@@ -5,6 +5,7 @@ bytes, resume after scancel, and report failed and killed jobs in one line each.
 import getpass
 import os
 import shutil
+import signal
 import subprocess
 import sys
 import time
@@ -121,3 +122,35 @@ def test_a_job_that_reaches_its_time_limit_is_reported_as_such(tmp_path):
     named = [line for line in lines if "it reached its time limit (hydra.launcher.timeout_min)" in line]
     assert named and all(line.startswith(("pba-bench: job 1/1 ", "pba-bench: error: ")) for line in lines), lines
     assert lines[-1].startswith("pba-bench: error: ") and len(lines) <= 2, lines
+
+
+def _newest_summary(folder: Path) -> float:
+    return max((p.stat().st_mtime for p in folder.glob("*/summary.json")), default=0.0)
+
+
+@pytest.mark.parametrize("sig", [signal.SIGTERM, signal.SIGKILL], ids=["sigterm", "sigkill"])
+def test_jobs_of_a_stopped_submitter_write_nothing_and_the_resume_gives_the_same_bytes(tmp_path, sig):
+    # SIGTERM: the submitter releases the lease on its way out, which cancels its jobs (each ends
+    # within seconds, a pending one at its start); SIGKILL: it leaves a dead owner's lease, which
+    # its jobs, on its host, see at once (on another host: once the heartbeat is stale).
+    args = ["scheme=back", "seed=0-5", "episodes=1500", "batch_size=1"]
+    one_at_a_time = [*SLURM, "hydra.launcher.array_parallelism=1"]
+    owner = subprocess.Popen([*CLI, *one_at_a_time, *args, "hydra.sweep.dir=s"], cwd=tmp_path, stdout=subprocess.PIPE,
+                             stderr=subprocess.PIPE, text=True)
+    deadline = time.time() + 300
+    while not list((tmp_path / "s").glob("*/summary.json")) and time.time() < deadline:
+        time.sleep(0.2)
+    owner.send_signal(sig)
+    _, err = owner.communicate(timeout=120)
+    stopped = time.time()
+    if sig == signal.SIGTERM:
+        assert owner.returncode == 143 and "terminated (SIGTERM)" in err and "Traceback" not in err, err
+        assert not (tmp_path / "s/.lease.json").exists()
+    time.sleep(20)  # long enough for the remaining array tasks to start (and end at once)
+    assert _newest_summary(tmp_path / "s") < stopped + 6  # nothing written once the lease was gone or dead
+    done = len(list((tmp_path / "s").glob("*/summary.json")))
+    assert 1 <= done < 6
+    resumed = sweep(tmp_path, *SLURM, *args, "hydra.sweep.dir=s")
+    assert f"{done} of 6 runs already complete, skipped; launching {6 - done}" in resumed.stdout
+    sweep(tmp_path, *args, "hydra.sweep.dir=ref")
+    assert curves(tmp_path / "s") == curves(tmp_path / "ref") and len(curves(tmp_path / "ref")) == 6

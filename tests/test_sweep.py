@@ -113,8 +113,8 @@ def test_slurm_launcher_config_composes(tmp_path):
 def test_mountain_car_sweep_is_packed_and_a_packed_run_equals_a_solo_run(tmp_path):
     tiny = ["env=mountain_car", "algo=ac_nn", "episodes=2", "env.max_episode_steps=30"]
     proc = sweep(tmp_path, *tiny, "scheme=none,back", "seed=0,1", "name=mc")
-    specs = list((tmp_path / "outputs/sweeps/mc/.batches").glob("*.json"))
-    assert len(specs) == 1 and "Launching 1 jobs" in proc.stdout + proc.stderr
+    assert "Launching 1 jobs" in proc.stdout + proc.stderr
+    assert not list((tmp_path / "outputs/sweeps/mc").glob(".batches/*"))  # a sweep removes its own job specs
     assert len(re.findall(r"^\[\d/4\] ", proc.stdout, flags=re.M)) == 4
     packed = tmp_path / "outputs/sweeps/mc/algo=ac_nn,env.max_episode_steps=30,env=mountain_car,episodes=2,scheme=back,seed=1"
     assert (packed / ".hydra/overrides.yaml").is_file()
@@ -157,8 +157,8 @@ def test_a_group_smaller_than_the_batch_size_is_split_over_the_parallel_workers(
 
     def sizes(workers):
         jobs = sweeper.pack(pending, tmp_path / f"specs{workers}", workers)
-        return sorted(len(json.loads((tmp_path / f"specs{workers}" / f"{i:04d}.json").read_text())["members"])
-                      for i in range(len(jobs)))
+        return sorted(len(json.loads((tmp_path / f"specs{workers}" / f"{sweeper.spec_name('0' * 16, i)}.json")
+                                     .read_text())["members"]) for i in range(len(jobs)))
 
     assert sizes(1) == [3]
     assert sizes(2) == [1, 2]

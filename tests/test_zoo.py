@@ -82,8 +82,9 @@ def test_lin_schedules_and_policy_kwargs_strings_as_the_zoo_writes_them():
     assert kwargs["clip_range"] == 0.2
     import torch.nn as nn
     assert kwargs["policy_kwargs"] == {"net_arch": [256, 256], "activation_fn": nn.ReLU}
-    for bad in ("__import__('os').system('true')", "dict(a=open('x'))", "nn.Module.__subclasses__()"):
-        with pytest.raises(PbaBenchError, match="only dict"):
+    for bad in ("__import__('os').system('true')", "dict(a=open('x'))", "nn.Module.__subclasses__()",
+                "nn.__builtins__['exec']('import os', nn.__dict__)", "dict(**nn.__dict__)", "[x for x in ()]"):
+        with pytest.raises(PbaBenchError, match="algo.hyperparams.policy_kwargs=.* is not allowed: .*allowed: literals"):
             zoo.constructor_kwargs({"policy_kwargs": bad})
 
 

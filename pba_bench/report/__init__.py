@@ -1,6 +1,6 @@
 """Sweep reports from files on disk: runs.csv, convergence table, comparisons, figures.
 
-``report(dirs, out_dir)`` is what the sweep-end callback and ``pba-bench-report`` both call.
+``report(dirs, out_dir)`` is what the sweeper (at the end of a sweep) and ``pba-bench-report`` both call.
 """
 
 from __future__ import annotations

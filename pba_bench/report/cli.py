@@ -7,6 +7,7 @@ import sys
 from collections.abc import Callable
 from pathlib import Path
 
+from pba_bench import console, packed
 from pba_bench.report import NoRunsError, report
 
 
@@ -18,13 +19,18 @@ def folders_command(prog: str, doc: str, write: Callable[[list[Path], Path], lis
     parser.add_argument("dirs", nargs="+", type=Path)
     parser.add_argument("--out", type=Path, required=True)
     args = parser.parse_args(argv)
-    try:
+    with console.commands(prog):
+        missing_folders(args.dirs)
         written = write(args.dirs, args.out)
-    except NoRunsError as exc:
-        print(f"{prog}: error: {exc}", file=sys.stderr)
-        sys.exit(2)
     for path in written:
         print(path)
+
+
+def missing_folders(dirs: list[Path]) -> None:
+    """``NoRunsError`` naming the folders that are neither on disk nor in a packed study."""
+    missing = [str(d) for d in dirs if not Path(d).exists() and packed.archive_for(Path(d)) is None]
+    if missing:
+        raise NoRunsError(f"no such folder: {', '.join(missing)}")
 
 
 def main(argv: list[str] | None = None) -> None:
@@ -40,11 +46,9 @@ def main(argv: list[str] | None = None) -> None:
         if not (sep and lo.isdigit() and hi.isdigit() and int(lo) <= int(hi)):
             parser.error(f"--seeds={args.seeds} is not allowed: a range A-B of integers with A <= B")
         seeds = (int(lo), int(hi))
-    try:
+    with console.commands("pba-bench-report"):
+        missing_folders(args.dirs)
         out = report(args.dirs, args.out or args.dirs[0], seeds)
-    except NoRunsError as exc:
-        print(f"pba-bench-report: error: {exc}", file=sys.stderr)
-        sys.exit(2)
     for problem in out["problems"]:
         print(f"pba-bench-report: note: {problem}", file=sys.stderr)
     print(f"pba-bench-report: {out['runs']} runs -> " + ", ".join(str(p) for p in out["outputs"]))

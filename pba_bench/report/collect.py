@@ -2,6 +2,7 @@
 
 from __future__ import annotations
 
+import os
 from dataclasses import dataclass, field
 from pathlib import Path
 
@@ -10,8 +11,8 @@ import pandas as pd
 
 from pba_bench import build, files, packed
 from pba_bench.config import plain
-from pba_bench.errors import DamagedRunError, NoRunsError
-from pba_bench.sweep import NON_RESULT_KEYS, check_summary, flatten
+from pba_bench.errors import DamagedRunError, NoRunsError, SummaryMismatchError
+from pba_bench.sweep import NON_RESULT_KEYS, check_against_curve, check_summary, flatten
 
 # Keys that never define a group: the seed is what a group aggregates over.
 NON_GROUP_KEYS = ("seed", *NON_RESULT_KEYS)
@@ -69,32 +70,45 @@ def collect(dirs: list[Path], seeds: tuple[int, int] | None = None) -> Collectio
     """
     rows, curves, problems, diagnostics = [], {}, [], {}
     versions: dict[str, set] = {}  # algo -> numerics versions seen
+    counted: set[Path] = set()  # each run once, however many of ``dirs`` hold it (S S, S S/run, a a/b)
     for top in dirs:
-        with packed.readable(top) as folder:  # a packed study reads as the folders it holds
-            if not folder.is_dir():
-                problems.append(f"{top}: not a folder")
-                continue
-            _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds, diagnostics)
-            # and so do the packed studies below a folder of studies (on disk: no archive nests in another)
-            for archive in sorted(Path(folder).rglob(packed.ARCHIVE)) if Path(folder) == Path(top) else ():
-                with packed.readable(archive.parent) as study:
-                    _collect_folder(archive.parent, study, rows, curves, problems, versions, seeds, diagnostics)
+        try:
+            with packed.readable(top) as folder:  # a packed study reads as the folders it holds
+                if not folder.is_dir():
+                    problems.append(f"{top}: no such folder")
+                    continue
+                _collect_folder(Path(top), folder, rows, curves, problems, versions, seeds, diagnostics, counted)
+                # and so do the packed studies below a folder of studies (on disk: no archive nests in another)
+                for archive in sorted(Path(folder).rglob(packed.ARCHIVE)) if Path(folder) == Path(top) else ():
+                    try:
+                        with packed.readable(archive.parent) as study:
+                            _collect_folder(archive.parent, study, rows, curves, problems, versions, seeds,
+                                            diagnostics, counted)
+                    except DamagedRunError as exc:  # one bad archive: name it, report the rest
+                        problems.append(f"{exc}; its runs are left out")
+        except DamagedRunError as exc:
+            problems.append(f"{exc}; its runs are left out")
     for algo, seen in sorted(versions.items()):
         if len(seen) > 1:
             problems.append(f"runs of algo={algo} were computed with numerics versions {sorted(seen)}: "
                             "numbers from different versions are not comparable run for run")
     if not rows:
         where = ", ".join(str(d) for d in dirs)
-        raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}")
+        raise NoRunsError(f"no complete training runs (folders with summary.json and config.yaml) under {where}"
+                          + (f" ({problems[0]})" if problems else ""))
     return Collection(runs=pd.DataFrame(rows), curves=curves, problems=problems, diagnostics=diagnostics)
 
 
 def _collect_folder(top: Path, folder: Path, rows: list, curves: dict, problems: list, versions: dict,
-                    seeds: tuple[int, int] | None, diagnostics: dict) -> None:
+                    seeds: tuple[int, int] | None, diagnostics: dict, seen: set[Path]) -> None:
     """``collect``'s work on one folder of runs (``folder``: ``top`` itself, or its unpacked copy),
-    naming each run by its place under ``top``."""
+    naming each run by its place under ``top``; a run in ``seen`` (by its real path) is skipped."""
     for run_dir in run_dirs(folder):
         name = top / run_dir.relative_to(folder)
+        identity = Path(os.path.realpath(top)) / run_dir.relative_to(folder)
+        if identity in seen:
+            continue
+        seen.add(identity)
         try:
             summary = files.read_summary(run_dir)
             config, record = build.read_recorded_data(run_dir / files.CONFIG)
@@ -122,7 +136,12 @@ def _collect_folder(top: Path, folder: Path, rows: list, curves: dict, problems:
             if "env_return" not in curve or len(curve) != summary.get("episodes") or \
                     not np.isfinite(curve["env_return"].to_numpy(float)).all():
                 raise DamagedRunError(f"{files.CURVE} has the wrong columns or length")
+            if record.get("config_sha256"):  # a versioned record; before versioning nothing was checksummed
+                check_against_curve(summary, curve, plain(config))
             curves[key] = curve
+        except SummaryMismatchError as exc:  # the summary says other than its curve: trust neither
+            problems.append(f"{name}: {exc}; skipped")
+            continue
         except (DamagedRunError, ValueError, TypeError) as exc:
             problems.append(f"{name}: {exc}; its summary is used, its curve is not")
         if (run_dir / files.DIAGNOSTICS).is_file():

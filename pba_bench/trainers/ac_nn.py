@@ -374,8 +374,11 @@ def train_batch(env, members: list[Member], episodes: int, on_progress: Callable
     return train_batch_runs(runs, on_progress)
 
 
-def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = None) -> list[RunResult]:
-    """Train every ``Run`` for its episodes in lockstep; one ``RunResult`` per run.
+def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = None,
+                     on_done: Callable[[int, RunResult], None] | None = None) -> list[RunResult]:
+    """Train every ``Run`` for its episodes in lockstep; one ``RunResult`` per run; ``on_done(i,
+    result)`` once per run, as soon as run i ends its last episode (its parameters no longer
+    change), or at the end for a run that stopped otherwise (diverged).
 
     The runs share their env, episode budget, ``hidden`` and ``dtype`` (``BatchMismatchError``
     naming the key otherwise); each has its own seed, scheme, learning rates and gamma. Per
@@ -435,6 +438,20 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
 
     def current_infos() -> list[dict] | None:  # each agent's last info, as the potentials read them
         return None if envs.infos is None else list(envs.infos)
+
+    def final(result: RunResult, run) -> RunResult:
+        if not run.evaluation.diagnostics:
+            result.diagnostics = None
+        return result
+
+    delivered: set[int] = set()
+
+    def deliver(i: int) -> None:  # a finished member is written at once: an interruption keeps it
+        delivered.add(i)
+        on_done(i, final(book.result(i, nets.actor_critic(i)), runs[i]))
+
+    if on_done is not None:
+        book.on_retired = deliver
 
     def evaluate(i: int) -> tuple:  # agent i's evaluation policy, with the parameters after this step's update
         return deterministic_policy(nets, i, encoders[i], head), head.for_env, lambda: nets.actor_critic(i)
@@ -496,10 +513,9 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
 
     if hasattr(envs, "close"):
         envs.close()
-    results = book.results(nets.actor_critic)
-    for run, result in zip(runs, results):
-        if not run.evaluation.diagnostics:
-            result.diagnostics = None
+    results = [final(result, run) for run, result in zip(runs, book.results(nets.actor_critic))]
+    for i in sorted(set(range(n)) - delivered) if on_done is not None else ():
+        on_done(i, results[i])
     return results
 
 

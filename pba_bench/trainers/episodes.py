@@ -63,6 +63,7 @@ class Lockstep:
         self.ep_ret, self.ep_shaped = np.zeros(n), np.zeros(n)
         self.recorders = recorders
         self.reported = 0
+        self.on_retired: Callable[[int], None] | None = None  # called as each agent ends its last episode
 
     def diverge(self, bad: np.ndarray, elapsed: np.ndarray) -> None:
         """Stop the agents in ``bad`` with status ``diverged`` (their last finite parameters are kept),
@@ -107,6 +108,8 @@ class Lockstep:
                 recorder.record(int(self.done[i]), int(self.steps_done[i]), act, for_env, policy)
             if self.done[i] >= self.episodes:
                 self.active[i] = False
+                if self.on_retired is not None:
+                    self.on_retired(i)
             else:
                 self.reset([i])
         restarted = np.zeros(self.n, dtype=bool)
@@ -121,21 +124,22 @@ class Lockstep:
             return slowest
         return None
 
+    def result(self, i: int, params: dict) -> RunResult:
+        """Agent i's ``RunResult`` as it stands (final once it is retired); ``params`` its parameters."""
+        curve = curve_arrays(self.curves[i])
+        table = self.recorders[i].table() if self.recorders else None
+        diag = None
+        if self.diag_columns:
+            rows = np.array(self.diag_rows[i]).reshape(-1, len(self.diag_columns))
+            diag = {k: rows[:, j] for j, k in enumerate(self.diag_columns)}
+        return RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=self.status[i],
+                         params=params, evaluation=table, diagnostics=diag,
+                         snapshots=self.recorders[i].snapshots if self.recorders else {},
+                         diverged_at=self.diverged_at[i])
+
     def results(self, params: Callable[[int], dict]) -> list[RunResult]:
         """One ``RunResult`` per agent; ``params(i)`` its final parameters."""
-        out = []
-        for i, c in enumerate(self.curves):
-            curve = curve_arrays(c)
-            table = self.recorders[i].table() if self.recorders else None
-            diag = None
-            if self.diag_columns:
-                rows = np.array(self.diag_rows[i]).reshape(-1, len(self.diag_columns))
-                diag = {k: rows[:, j] for j, k in enumerate(self.diag_columns)}
-            out.append(RunResult(curve=curve, env_steps=int(curve["length"].sum()), status=self.status[i],
-                                 params=params(i), evaluation=table, diagnostics=diag,
-                                 snapshots=self.recorders[i].snapshots if self.recorders else {},
-                                 diverged_at=self.diverged_at[i]))
-        return out
+        return [self.result(i, params(i)) for i in range(self.n)]
 
 
 class EpisodeRecorder(gym.Wrapper):

@@ -113,6 +113,23 @@ def _check(episodes_out, episodes: int, path: str) -> list[Mapping]:
     return rows
 
 
+def _check_against_env(rows: list[Mapping], seen: dict, episodes: int, path: str) -> None:
+    """``LearnerError`` unless each episode's ``env_return`` and ``terminated`` are what the env's own
+    recorder saw (the env's reward summed, not the shaped one; within 1e-9 for float sums in
+    another order)."""
+    for k, (row, env_return, ended) in enumerate(zip(rows, seen["env_return"][:episodes],
+                                                     seen["reached_goal"][:episodes]), start=1):
+        if not math.isclose(float(row["env_return"]), float(env_return), rel_tol=1e-9, abs_tol=1e-9):
+            what = " (the shaped return)" if math.isclose(float(row["env_return"]), float(seen["shaped_return"][k - 1]),
+                                                          rel_tol=1e-9, abs_tol=1e-9) else ""
+            raise LearnerError(f"algo.train={path}: episode {k} has env_return={float(row['env_return'])!r}{what}, "
+                               f"but the env's own rewards sum to {float(env_return)!r}: env_return is the "
+                               "unshaped return (info['env_reward'] under a shaping wrapper)")
+        if bool(row["terminated"]) != bool(ended):
+            raise LearnerError(f"algo.train={path}: episode {k} has terminated={bool(row['terminated'])}, but the "
+                               f"env's episode {'terminated' if ended else 'was truncated or cut'}")
+
+
 def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` with the user's function (see the module docstring); its checked curve."""
     fn = resolve(run.algo.train)
@@ -131,6 +148,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
         raise LearnerError(f"algo.train={run.algo.train}: its episode lengths {[int(r['length']) for r in rows][:5]}"
                            f"... are not the {len(seen['length'])} episodes the env ran "
                            f"({seen['length'][:5]}...): return one mapping per finished episode, in order")
+    _check_against_env(rows, seen, run.episodes, run.algo.train)
     own = [k for k in rows[0] if k not in REQUIRED]
     curve = {"env_return": [float(r["env_return"]) for r in rows],
              "shaped_return": seen["shaped_return"][:run.episodes],

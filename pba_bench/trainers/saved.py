@@ -10,7 +10,9 @@ complete without one, and a retrain in place removes the old one first (``remove
 
 from __future__ import annotations
 
+import hashlib
 import io
+import json
 import shutil
 import zipfile
 from pathlib import Path
@@ -63,14 +65,24 @@ def final_content(result) -> dict:
 def remove(run_dir: Path) -> None:
     """Delete a saved policy and its snapshots (before a run is retrained in place)."""
     run_dir = Path(run_dir)
-    for name in (POLICY, *OWN_FILES):
+    for name in (POLICY, *OWN_FILES, MARKER):
         (run_dir / name).unlink(missing_ok=True)
     if (run_dir / SNAPSHOTS).is_dir():
         shutil.rmtree(run_dir / SNAPSHOTS)
 
 
-def write(run_dir: Path, result) -> list[Path]:
-    """Write the final policy and the snapshots of ``result`` atomically; the paths written."""
+MARKER = "policy.json"  # whose policy files these are: the run's config checksum and each file's SHA-256
+
+
+def _marker(content_files: dict[str, bytes], owner: str) -> bytes:
+    return (json.dumps({"run_config_sha256": owner, "files": {name: hashlib.sha256(data).hexdigest()
+                                                              for name, data in sorted(content_files.items())}},
+                       indent=2) + "\n").encode()
+
+
+def write(run_dir: Path, result, owner: str | None = None) -> list[Path]:
+    """Write the final policy and the snapshots of ``result`` atomically, each folder's files with a
+    ``policy.json`` marker naming ``owner`` (the run record's ``config_sha256``); the paths written."""
     run_dir = Path(run_dir)
     written = []
     places = [(run_dir, final_content(result))] + [(run_dir / SNAPSHOTS / str(ep), content)
@@ -79,9 +91,13 @@ def write(run_dir: Path, result) -> list[Path]:
         if not content:
             continue
         folder.mkdir(parents=True, exist_ok=True)
-        for name, data in files_of(content).items():
+        content_files = files_of(content)
+        for name, data in content_files.items():
             files.write_atomic(folder / name, data)
             written.append(folder / name)
+        if owner is not None:
+            files.write_atomic(folder / MARKER, _marker(content_files, owner))
+            written.append(folder / MARKER)
     return written
 
 
@@ -96,16 +112,43 @@ def exists(run_dir: Path, snapshot: int | None = None) -> bool:
     return any((folder / name).is_file() for name in (POLICY, *OWN_FILES))
 
 
-def load(run_dir: Path, snapshot: int | None = None) -> dict:
+def _check_marker(folder: Path, owner: str | None) -> None:
+    """``DamagedRunError`` unless the folder's policy files are the ones its marker lists, made by
+    the run whose config checksum is ``owner``. Policies saved before markers have none: a run
+    recorded before them (``owner`` None) is read as it is."""
+    marker = folder / MARKER
+    if not marker.is_file():
+        if owner is not None:
+            raise DamagedRunError(f"{folder}: its saved policy has no {MARKER}: it was not written by this run")
+        return
+    try:
+        data = json.loads(marker.read_bytes())
+        listed, made_by = dict(data["files"]), data["run_config_sha256"]
+    except (ValueError, KeyError, TypeError):
+        raise DamagedRunError(f"{marker} unreadable") from None
+    if owner is not None and made_by != owner:
+        raise DamagedRunError(f"{folder}: its saved policy was made by another run (another config): refused")
+    for name, digest in listed.items():
+        path = folder / name
+        if not path.is_file() or hashlib.sha256(path.read_bytes()).hexdigest() != digest:
+            raise DamagedRunError(f"{path} is not the file this run saved (missing, replaced or damaged)")
+
+
+def load(run_dir: Path, snapshot: int | None = None, owner: str | None = None) -> dict:
     """The saved content: ``policy.npz``'s arrays by name, or a learner's own files as bytes;
-    ``DamagedRunError`` if there is none or it is unreadable."""
+    ``DamagedRunError`` if there is none, it is unreadable, empty, or not the run's own
+    (``owner``: the run record's ``config_sha256``, checked against the ``policy.json`` marker)."""
     folder = folder_of(run_dir, snapshot)
+    _check_marker(folder, owner)
     own = {name: (folder / name).read_bytes() for name in OWN_FILES if (folder / name).is_file()}
     if own:
         return own
     try:
         with np.load(folder / POLICY, allow_pickle=False) as npz:
-            return {k: npz[k] for k in npz.files}
+            arrays = {k: npz[k] for k in npz.files}
+        if not arrays:
+            raise DamagedRunError(f"{folder / POLICY} holds no arrays")
+        return arrays
     except FileNotFoundError:
         where = f"snapshot {snapshot} in {SNAPSHOTS}/" if snapshot is not None else "saved policy"
         raise DamagedRunError(f"{run_dir}: no {where} ({POLICY} or {', '.join(OWN_FILES)}); train it again "

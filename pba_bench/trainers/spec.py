@@ -93,9 +93,11 @@ class AlgoSpec:
         """Train one ``Run``; its ``RunResult``."""
         return load(self.trainer)(run, on_progress)
 
-    def train_batch(self, runs: list, on_progress: Callable[[int], None] | None = None) -> list:
-        """Train packed ``Run``s in lockstep (``batch_trainer``); one ``RunResult`` each."""
-        return load(self.batch_trainer)(runs, on_progress)
+    def train_batch(self, runs: list, on_progress: Callable[[int], None] | None = None,
+                    on_done: Callable[[int, object], None] | None = None) -> list:
+        """Train packed ``Run``s in lockstep (``batch_trainer``); one ``RunResult`` each, and
+        ``on_done(i, result)`` as each run finishes."""
+        return load(self.batch_trainer)(runs, on_progress, on_done)
 
     def greedy_policy(self, run, result) -> tuple[Callable, Callable] | None:
         """(act, for_env): the deterministic policy of a finished run's parameters (``greedy``), or None."""
