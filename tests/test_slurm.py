@@ -137,9 +137,10 @@ def test_jobs_of_a_stopped_submitter_write_nothing_and_the_resume_gives_the_same
     one_at_a_time = [*SLURM, "hydra.launcher.array_parallelism=1"]
     owner = subprocess.Popen([*CLI, *one_at_a_time, *args, "hydra.sweep.dir=s"], cwd=tmp_path, stdout=subprocess.PIPE,
                              stderr=subprocess.PIPE, text=True)
-    deadline = time.time() + 300
+    deadline = time.time() + 600
     while not list((tmp_path / "s").glob("*/summary.json")) and time.time() < deadline:
         time.sleep(0.2)
+    assert list((tmp_path / "s").glob("*/summary.json")), "no job finished within 10 minutes"
     owner.send_signal(sig)
     _, err = owner.communicate(timeout=120)
     stopped = time.time()
