@@ -177,6 +177,7 @@ def test_a_damaged_member_is_named_and_the_study_is_left_as_it_was(small_sweep, 
     assert len(collection.runs) == 2 and any("is damaged" in p for p in collection.problems)
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_a_resume_keeps_a_committed_studys_job_specs_so_a_repack_gives_the_same_archive(small_sweep, tmp_path):
     study = tmp_path / "outputs/sweeps/s"
     shutil.copytree(small_sweep, study)
@@ -202,6 +203,7 @@ def test_a_sweep_runs_in_a_folder_named_like_exp_jose_1(tmp_path):
 
 # --- 5: changed user modules ------------------------------------------------------------------------
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_a_changed_potential_module_invalidates_its_runs(tmp_path):
     phi = tmp_path / "my_phi.py"
     phi.write_text("def phi(obs, action, info):\n    return 0.5\n")
@@ -252,6 +254,7 @@ def test_an_external_learner_reporting_the_shaped_return_as_env_return_is_refuse
 
 # --- 7: records checked before they are trusted -------------------------------------------------------
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_an_edited_summary_is_named_by_report_and_rerun_and_repaired_by_resume(small_sweep, tmp_path):
     study = tmp_path / "outputs/sweeps/s"
     shutil.copytree(small_sweep, study)
@@ -320,6 +323,7 @@ def test_a_repeated_seed_trains_once(tmp_path):
     assert len(re.findall(r"^\[\d/3\] ", proc.stdout, flags=re.M)) == 3
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_a_learner_calling_sys_exit_fails_the_sweep(tmp_path):
     (tmp_path / "quitter.py").write_text(LEARNER.format(ret="out") + "\n\ndef quit(env, **kw):\n    sys.exit(0)\n")
     proc = cli(tmp_path, "-m", "env=cartpole", "algo=external", "algo.train=quitter:quit", "seed=0", "episodes=2",
@@ -328,6 +332,7 @@ def test_a_learner_calling_sys_exit_fails_the_sweep(tmp_path):
     assert "the learner called sys.exit(0) during training" in proc.stderr
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_a_report_that_cannot_be_written_is_a_failure(tmp_path):
     (tmp_path / "outputs/sweeps/w/convergence_table.md").mkdir(parents=True)  # in the report's way
     proc = cli(tmp_path, "-m", "seed=0-1", *QUICK, "name=w")
@@ -336,6 +341,7 @@ def test_a_report_that_cannot_be_written_is_a_failure(tmp_path):
     assert len(list((tmp_path / "outputs/sweeps/w").glob("*/summary.json"))) == 2
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_an_unwritable_run_folder_and_ctrl_c_are_one_line(tmp_path):
     (tmp_path / "afile").write_text("")
     line = one_error_line(cli(tmp_path, *QUICK, "hydra.run.dir=afile/run"))
@@ -358,6 +364,7 @@ def test_report_of_a_missing_folder_says_so(tmp_path):
     assert proc.returncode == 2 and "no such folder" in proc.stderr and "Traceback" not in proc.stderr
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_rerun_and_eval_find_modules_in_the_working_folder(tmp_path):
     (tmp_path / "here_phi.py").write_text("def phi(obs, action, info):\n    return 0.25\n")
     assert cli(tmp_path, "scheme=back", "scheme.potential=here_phi:phi", *QUICK, "hydra.run.dir=r").returncode == 0
@@ -369,6 +376,7 @@ def test_rerun_and_eval_find_modules_in_the_working_folder(tmp_path):
         assert proc.returncode == 0 and "Traceback" not in proc.stderr, proc.stderr
 
 
+@pytest.mark.slow  # end to end, several commands (pytest -m slow; .ci/run runs it)
 def test_a_foreign_or_empty_saved_policy_is_refused(tmp_path):
     assert cli(tmp_path, *QUICK, "hydra.run.dir=a").returncode == 0
     assert cli(tmp_path, *QUICK, "seed=1", "hydra.run.dir=b").returncode == 0
