@@ -37,5 +37,5 @@ hydra:
     subdir: ${hydra.job.override_dirname}
   job:
     config:
-      override_dirname:
+      override_dirname:  # exclude_keys: sweep.NON_RESULT_KEYS, in its order (tests/test_config_defaults.py)
         exclude_keys: [name, progress, resume, batch_size, batch_spec, save_policy, save_every, logger, diagnostics]

@@ -193,7 +193,7 @@ def register_configs() -> None:
     algos.register_schemas()
 
 
-def to_objects(cfg) -> tuple[Any, potentials.Scheme, Any]:
+def to_objects(cfg: config.Plain) -> tuple[Any, potentials.Scheme, Any]:
     """The (env, ``potentials.Scheme``, algo) instances of a validated config."""
     env = registry.spec(cfg.env.name).schema(**config.data(cfg.env))
     algo = algos.spec(cfg.algo.name).schema(**config.data(cfg.algo))
@@ -220,7 +220,7 @@ def check_spaces(algo_name: str, env) -> None:
             f"and {' or '.join(act_kinds)} actions")
 
 
-def check(cfg) -> tuple[Any, potentials.Scheme, Any]:
+def check(cfg: config.Plain) -> tuple[Any, potentials.Scheme, Any]:
     """Everything a run could fail on before its first update, raised before any work, in a fixed
     order: the config's own keys (``config.validate``; Hydra checked the schema's types), the env's
     keys (its spec's ``validate``), the algo against the env's spaces and its own rules
@@ -262,7 +262,7 @@ def with_presets(cfg, overrides) -> config.Plain:
     return zoo.resolve(cfg, overrides, registry.gym_id(env_spec.schema(**cfg.env)))
 
 
-def make_run(cfg) -> Run:
+def make_run(cfg: config.Plain) -> Run:
     """The ``Run`` of a config, after ``check``: what trainers take (built once per run)."""
     cfg = config.plain(cfg)
     env, scheme, algo = check(cfg)
@@ -270,8 +270,8 @@ def make_run(cfg) -> Run:
                seed=int(cfg.seed), episodes=int(cfg.episodes),
                evaluation=Plan(int(cfg.eval_every), int(cfg.eval_episodes), int(cfg.save_every) if cfg.save_policy else 0,
                                bool(cfg.diagnostics), every_steps=int(cfg.get("eval_every_steps", 0))),
-               task=cfg.task, config=cfg,
-               max_env_steps=None if cfg.get("max_env_steps") is None else int(cfg.max_env_steps))
+               task=cfg.task, max_env_steps=None if cfg.get("max_env_steps") is None else int(cfg.max_env_steps),
+               save_policy=bool(cfg.get("save_policy", True)), logger=str(cfg.get("logger", "none")))
 
 
 def probe(env_spec, potential: potentials.Potential, env) -> None:

@@ -7,6 +7,8 @@ objects, and reading recorded configs, is ``pba_bench.build``'s job.
 
 A key added later must have a schema default that reproduces the behaviour from before it
 existed: recorded configs that lack it are read with that default (``build.upgrade_recorded``).
+The schemas are the one source of every default: a YAML file under ``conf/`` repeats a key only
+with its schema's value (tests/test_config_defaults.py).
 """
 
 from __future__ import annotations
@@ -233,7 +235,7 @@ def safe_name(name: Any) -> bool:
         and "\\" not in text
 
 
-def validate(cfg: DictConfig) -> None:
+def validate(cfg: Plain) -> None:
     """Raise ``ConfigError`` for the first out-of-range value of a composed config's own keys, the
     ones every run has; the env's keys, the spaces, the algo's keys and the potentials are checked
     after it (``pba_bench.build.check``)."""

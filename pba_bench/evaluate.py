@@ -25,6 +25,7 @@ import numpy as np
 from pba_bench import build, console, files
 from pba_bench.errors import ConfigError, DamagedRunError, EvalError
 from pba_bench.trainers import evaluation, saved
+from pba_bench.trainers.run import Run
 
 VIDEOS = "videos"
 POLICY_MAP = "policy_map.png"
@@ -69,7 +70,7 @@ def load_run(run_dir: Path, snapshot: int | None = None):
         raise EvalError(str(exc)) from None
 
 
-def policy_of(run, result, sample: bool, seed: int):
+def policy_of(run: Run, result, sample: bool, seed: int):
     """(act, for_env): the greedy policy, or the sampled one drawing from ``default_rng([seed, 4])``."""
     if not sample:
         return run.algo_spec.greedy_policy(run, result)
@@ -84,7 +85,7 @@ def csv_name(episodes: int, sample: bool, snapshot: int | None) -> str:
     return f"eval_{episodes}{'_sample' if sample else ''}{f'_snapshot{snapshot}' if snapshot is not None else ''}.csv"
 
 
-def play(run, act, for_env, seed: int, episodes: int) -> dict[str, np.ndarray]:
+def play(run: Run, act, for_env, seed: int, episodes: int) -> dict[str, np.ndarray]:
     """``episodes`` episodes on the run's evaluation seeds for ``seed``: per-episode columns."""
     out = evaluation.run_episodes(run.env, act, seed, episodes, for_env, run.env_spec)
     return {"episode": np.arange(1, episodes + 1), "seed": np.array(evaluation.seeds(seed, episodes), np.int64),
@@ -99,7 +100,7 @@ class Halved(gym.Wrapper):
         return frame[::2, ::2] if frame is not None and frame.shape[1] > MAX_FRAME_WIDTH else frame
 
 
-def film(run, act, for_env, run_dir: Path, seed: int, episodes: int, prefix: str) -> list[Path]:
+def film(run: Run, act, for_env, run_dir: Path, seed: int, episodes: int, prefix: str) -> list[Path]:
     """Record ``episodes`` episodes (the first evaluation seeds) into ``run_dir/videos/`` as mp4."""
     from gymnasium.wrappers import RecordVideo
 
@@ -119,7 +120,7 @@ def film(run, act, for_env, run_dir: Path, seed: int, episodes: int, prefix: str
     return sorted(folder.glob(f"{prefix}-episode-*.mp4"))
 
 
-def policy_map(run, result, run_dir: Path) -> Path:
+def policy_map(run: Run, result, run_dir: Path) -> Path:
     """Draw a tabular run's greedy policy and values on its grid into ``policy_map.png``."""
     from pba_bench.report import policy_map as drawing
 

@@ -24,7 +24,7 @@ def convergence(run: Run, result: RunResult) -> dict:
     return run.env_spec.convergence(run.env, result.curve)
 
 
-def _prepare(cfg: DictConfig, run_dir: Path) -> Path:
+def _prepare(cfg: config.Plain | DictConfig, run_dir: Path) -> Path:
     """Make ``run_dir`` ready: no stale summary (which would mark a half-rewritten run complete),
     nothing in the way of the record's files (a damaged folder may hold a directory there), no
     stale temp files, the resolved config written."""
@@ -61,9 +61,9 @@ def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timin
         extra["diverged_at"] = result.diverged_at
     if result.diagnostics:
         files.write_atomic(run_dir / files.DIAGNOSTICS, files.curve_csv_text(result.diagnostics))
-    if run.config.get("save_policy", True):
+    if run.save_policy:
         saved.write(run_dir, result, build.config_digest(run_dir / files.CONFIG))
-    if run.config.get("logger", "none") == "tensorboard":
+    if run.logger == "tensorboard":
         tensorboard_log.write(run_dir, run, result)
     summary = {"status": result.status, **metrics.summarize(result.curve, convergence(run, result), result.env_steps,
                                                                  result.episode_end_steps), **evaluated,
@@ -72,7 +72,7 @@ def _finish(run_dir: Path, run: Run, result: RunResult, wall: float, extra_timin
     return files.write_summary(run_dir, summary)
 
 
-def run(cfg: DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
+def run(cfg: config.Plain | DictConfig, run_dir: Path, on_progress: Callable[[int], None] | None = None) -> dict:
     """Build ``cfg``'s ``Run`` (``build.make_run``: every check before any work), run its task, and
     write the run directory; returns the summary written."""
     run = build.make_run(cfg)
@@ -104,7 +104,7 @@ def _learner_code(train: Callable[[], RunResult | list[RunResult]]):
                            "result, it does not exit") from None
 
 
-def run_batch(members: list[tuple[DictConfig, Path, list[str]]],
+def run_batch(members: list[tuple[config.Plain | DictConfig, Path, list[str]]],
               announce: Callable[[int, dict], None] | None = None, ticket: lease.Ticket | None = None) -> list[dict]:
     """Train a sweep job's runs, each into its own ordinary run directory; ``announce(i, summary)`` per run.
 

@@ -18,7 +18,8 @@ from pba_bench.errors import BatchMismatchError, DamagedRunError, SummaryMismatc
 from pba_bench.trainers import registry as algos
 from pba_bench.trainers.result import columns_for
 
-# Keys that name or present a run but never change what it computes.
+# Keys that name or present a run but never change what it computes; conf/config.yaml's
+# hydra.job.config.override_dirname.exclude_keys lists them (tests/test_config_defaults.py ties the two).
 NON_RESULT_KEYS = ("name", "progress", "resume", "batch_size", "batch_spec", "save_policy", "save_every", "logger",
                    "diagnostics")
 

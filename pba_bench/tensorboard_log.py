@@ -17,6 +17,7 @@ from pathlib import Path
 import numpy as np
 
 from pba_bench import files
+from pba_bench.trainers.run import Run
 
 FOLDER = "tensorboard"
 
@@ -27,7 +28,7 @@ def remove(run_dir: Path) -> None:
         shutil.rmtree(Path(run_dir) / FOLDER)
 
 
-def overrides(run_dir: Path, run) -> list[str]:
+def overrides(run_dir: Path, run: Run) -> list[str]:
     """The run's command-line overrides (Hydra's ``.hydra/overrides.yaml``), else its env, algo, scheme and seed."""
     path = Path(run_dir) / ".hydra" / "overrides.yaml"
     if path.is_file():
@@ -35,7 +36,7 @@ def overrides(run_dir: Path, run) -> list[str]:
     return [f"env={run.env.name}", f"algo={run.algo.name}", f"scheme={run.scheme.name}", f"seed={run.seed}"]
 
 
-def write(run_dir: Path, run, result) -> Path:
+def write(run_dir: Path, run: Run, result) -> Path:
     """Write every curve and diagnostics column of ``result`` (and its evaluation points) as scalars; the folder."""
     from torch.utils.tensorboard import SummaryWriter
 

@@ -25,7 +25,7 @@ from pathlib import Path
 from typing import Any
 
 from pba_bench import files, literal
-from pba_bench.config import require
+from pba_bench.config import Plain, require
 from pba_bench.errors import ConfigError
 
 ZOO_FILES = {"sb3_a2c": "a2c", "sb3_ppo": "ppo", "sb3_dqn": "dqn"}  # algo name -> the Zoo's hyperparams file
@@ -116,12 +116,12 @@ def _given_keys(overrides: Iterable[str]) -> set[str]:
     return keys
 
 
-def applies(cfg) -> bool:
+def applies(cfg: Plain) -> bool:
     """Whether a composed config asks for the Zoo (``algo.preset=zoo`` or ``budget=zoo``)."""
     return (cfg.get("algo") or {}).get("preset", "sb3") == "zoo" or cfg.get("budget", "episodes") == "zoo"
 
 
-def resolve(cfg, overrides: Iterable[str], env_id: str):
+def resolve(cfg: Plain, overrides: Iterable[str], env_id: str):
     """``cfg`` (a ``config.Plain`` for which ``applies``) with the Zoo's entry for the gymnasium id
     ``env_id`` written in, and ``budget=zoo``'s step budget; the keys named by ``overrides`` (the
     run's command line) are left as given."""

@@ -26,7 +26,7 @@ from typing import Any
 import gymnasium as gym
 import numpy as np
 
-from pba_bench.config import finite, require
+from pba_bench.config import Plain, finite, require
 from pba_bench.envs import tabular
 from pba_bench.envs.spec import EnvSpec
 from pba_bench.errors import ConfigError
@@ -139,7 +139,7 @@ def episodes_to_sustained_mean(returns: np.ndarray, window: int, threshold: floa
     return int(ends[hits[0]]) if hits.size else None
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for ``env=gym``'s keys (the id must exist and make with its kwargs)."""
     e = cfg.env
     require(e.id is not None, "env.id", e.id, "a Gymnasium id for env=gym, e.g. env.id=CartPole-v1 or "

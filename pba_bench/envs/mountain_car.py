@@ -21,7 +21,7 @@ import numba
 import numpy as np
 
 from pba_bench import metrics
-from pba_bench.config import finite, require
+from pba_bench.config import Plain, finite, require
 from pba_bench.envs.spec import EnvSpec, NoStats
 
 
@@ -229,7 +229,7 @@ def convergence(env_cfg, curve: dict) -> dict:
     return {"converged": n is not None, "episodes_to_converge": n}
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for mountain car's keys."""
     e = cfg.env
     require(finite(e.action_cost) and e.action_cost >= 0, "env.action_cost", e.action_cost, "a finite cost >= 0")

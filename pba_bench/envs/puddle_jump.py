@@ -26,7 +26,7 @@ import numba
 import numpy as np
 
 from pba_bench import exact, metrics, potentials
-from pba_bench.config import require
+from pba_bench.config import Plain, require
 from pba_bench.envs import tabular
 from pba_bench.envs.spec import EnvSpec, GridLayout
 
@@ -405,7 +405,7 @@ def convergence(env_cfg, curve: dict) -> dict:
     return {"converged": n is not None, "episodes_to_converge": n, "j_star": j_star, "converge_threshold": threshold}
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for the gridworld's keys."""
     e = cfg.env
     require(0.0 <= e.p_jump <= 1.0, "env.p_jump", e.p_jump, "a probability in [0, 1]")

@@ -13,6 +13,8 @@ from typing import Any
 
 import numpy as np
 
+from pba_bench.config import Plain
+
 
 class NoStats:
     """Extra curve columns of an env (none here): accumulated per agent over an episode.
@@ -47,7 +49,7 @@ class GridLayout:
     action_names: tuple[str, ...]
 
 
-def no_checks(cfg) -> None:
+def no_checks(cfg: Plain) -> None:
     """An env without keys of its own to check."""
 
 

@@ -46,7 +46,7 @@ from gymnasium import spaces as gym_spaces
 from torch import nn
 
 from pba_bench import potentials, shaping
-from pba_bench.config import AcNNConfig
+from pba_bench.config import AcNNConfig, Plain
 from pba_bench.envs import registry
 from pba_bench.envs.vector import GymBatch
 from pba_bench.config import require
@@ -150,7 +150,7 @@ def standardizer(obs_space, seed: int) -> tuple[np.ndarray, np.ndarray]:
     return draws.mean(axis=0), np.where(std > 0, std, 1.0)
 
 
-def check_spaces_for_options(cfg) -> None:
+def check_spaces_for_options(cfg: Plain) -> None:
     """``ConfigError`` in one line if ``algo.input_scaling=standardize`` meets an observation space that
     is not a Box with finite bounds, or ``algo.log_prob=clipped_density`` Discrete actions; part of validation."""
     env = registry.spec(cfg.env.name).schema(**cfg.env)
@@ -439,7 +439,7 @@ def train_batch_runs(runs: list, on_progress: Callable[[int], None] | None = Non
     def current_infos() -> list[dict] | None:  # each agent's last info, as the potentials read them
         return None if envs.infos is None else list(envs.infos)
 
-    def final(result: RunResult, run) -> RunResult:
+    def final(result: RunResult, run: run_.Run) -> RunResult:
         if not run.evaluation.diagnostics:
             result.diagnostics = None
         return result
@@ -525,12 +525,12 @@ def train(env, scheme: potentials.Scheme | str, algo: AcNNConfig, seed: int, epi
     return train_batch(env, [Member(scheme, algo, seed)], episodes, on_progress, evaluation)[0]
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train_run(run: run_.Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """One ``Run``: the batched trainer with a batch of one."""
     return train_batch_runs([run], on_progress)[0]
 
 
-def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+def greedy(run: run_.Run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run's parameters (``params["actor"]``, ``["critic"]``): the argmax logit
     (Discrete) or the Gaussian's mean clipped to the bounds (Box), on raw observations; and the
     action head's map to what ``env.step`` takes."""
@@ -538,7 +538,7 @@ def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
     return deterministic_policy(nets, 0, encode, head), head.for_env
 
 
-def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, ActionHead]:
+def _saved_networks(run: run_.Run, result: RunResult) -> tuple[FusedNets, Callable, ActionHead]:
     """(networks of one agent holding ``result.params``' actor and critic, the observation encoder,
     the action head) of a finished run."""
     base_encode, obs_width, head = _layout(run.env, run.env_spec)
@@ -547,7 +547,7 @@ def _saved_networks(run, result: RunResult) -> tuple[FusedNets, Callable, Action
     return nets, run_encoder(base_encode, standardizer_of(run.env, run.algo, run.seed)), head
 
 
-def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+def sampler(run: run_.Run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The stochastic policy of a finished run's parameters, sampled with ``rng``: mean + std * a
     standard normal, clipped to the bounds (Box), or the categorical (Discrete)."""
     nets, encode, head = _saved_networks(run, result)

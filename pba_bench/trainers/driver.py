@@ -20,6 +20,7 @@ import numpy as np
 
 from pba_bench.trainers import diagnostics, evaluation as evaluation_
 from pba_bench.trainers.result import RunResult, zero_curve
+from pba_bench.trainers.run import Run
 
 CHUNKS = 100  # progress granularity: a run's loop returns to Python at least this often (and at evaluation points)
 
@@ -49,7 +50,7 @@ def chunk(episodes: int) -> int:
     return max(1, -(-episodes // CHUNKS))
 
 
-def train(run, learner: TabularLearner, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train(run: Run, learner: TabularLearner, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train ``run.episodes`` episodes of ``learner`` in segments; one curve row per episode.
 
     After each segment ending at ``done`` episodes: the evaluation point or snapshot due then

@@ -35,10 +35,11 @@ from pathlib import Path
 import numpy as np
 
 from pba_bench import potentials, schemes
-from pba_bench.config import require
+from pba_bench.config import Plain, require
 from pba_bench.errors import ConfigError, LearnerError
 from pba_bench.trainers.episodes import make_recorded_env
 from pba_bench.trainers.result import CURVE_COLUMNS, RunResult, curve_arrays
+from pba_bench.trainers.run import Run
 
 REQUIRED = ("env_return", "length", "terminated")
 RESERVED = ("env", "seed", "episodes", "gamma", "potential")  # set by pba-bench, not by algo.hyperparams
@@ -57,14 +58,14 @@ def takes_potential(fn: Callable) -> bool:
     return "potential" in inspect.signature(fn).parameters
 
 
-def fingerprint(cfg) -> str:
+def fingerprint(cfg: Plain) -> str:
     """SHA-256 of the file of the module that defines ``algo.train``."""
     fn = resolve(cfg.algo.train)
     source = inspect.getsourcefile(inspect.unwrap(fn))
     return hashlib.sha256(Path(source).read_bytes()).hexdigest()
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``algo=external``'s own rules: the function, its signature, ``scheme=ahead``, no evaluation plan."""
     require(cfg.algo.train not in (None, "", "???"), "algo.train", cfg.algo.train,
             "pkg.module:function, your training function (e.g. algo.train=pba_bench.examples.reinforce:train)")
@@ -130,7 +131,7 @@ def _check_against_env(rows: list[Mapping], seen: dict, episodes: int, path: str
                                f"env's episode {'terminated' if ended else 'was truncated or cut'}")
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train_run(run: Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` with the user's function (see the module docstring); its checked curve."""
     fn = resolve(run.algo.train)
     ahead = schemes.by_learner(run.scheme.name)  # the learner shapes itself: the env stays unshaped

@@ -16,7 +16,7 @@ import inspect
 from collections.abc import Callable
 
 from pba_bench import config, schemes, zoo
-from pba_bench.config import finite, require
+from pba_bench.config import Plain, finite, require
 from pba_bench.errors import ConfigError
 from pba_bench.trainers import ac_tabular, soft_q, td_control
 from pba_bench.trainers.spec import (ANY, EVERY_CPU, EVERY_SPACE, FINITE, ITS_CPU, AlgoSpec, fits, load,  # noqa: F401
@@ -30,7 +30,7 @@ AC_NN_CHOICES = {"activation": config.ACTIVATIONS, "init": config.INITS, "input_
                  "critic_loss": config.CRITIC_LOSSES}
 
 
-def _validate_ac_nn(cfg) -> None:
+def _validate_ac_nn(cfg: Plain) -> None:
     a = cfg.algo
     for key in ("hidden", "actor_hidden", "critic_hidden"):
         sizes = a[key]
@@ -52,7 +52,7 @@ SB3_CLASSES = {"sb3_a2c": "A2C", "sb3_ppo": "PPO", "sb3_dqn": "DQN"}  # algo nam
 SB3_ADVISED = {"sb3_dqn": "pba_bench.trainers.sb3_advice:AdvisedDQN"}
 
 
-def _validate_sb3(cfg) -> None:
+def _validate_sb3(cfg: Plain) -> None:
     algo = cfg.algo.name
     require(importlib.util.find_spec("stable_baselines3") is not None, "algo", algo,
             "it needs Stable-Baselines3: pip install -e \".[sb3]\"")
@@ -137,7 +137,7 @@ def register_schemas() -> None:
         ConfigStore.instance().store(group="algo", name=algo.schema_name or f"{algo.name}_schema", node=algo.schema)
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """The algo's part of a run's validation (after the schema, the env and the spaces): the
     rules every learner shares, then its own (``AlgoSpec.validate``)."""
     algo = spec(cfg.algo.name)

@@ -24,8 +24,10 @@ from pba_bench.trainers.registry import AlgoSpec
 
 @dataclass(frozen=True)
 class Run:
-    """One run, bound to its env's and its algo's specs. ``config``: the resolved config (plain
-    data) it was built from, what a run record and a packed job's spec file store."""
+    """One run, bound to its env's and its algo's specs: typed parts only (the schemas' instances,
+    the resolved scheme, the plans). What a run record stores is the resolved config it was built
+    from, which its caller keeps (``pba_bench.runner``); a ``Run`` never carries it. ``save_policy``
+    and ``logger``: what the run leaves beside its record (no part of its results)."""
 
     env: Any
     env_spec: EnvSpec
@@ -36,8 +38,9 @@ class Run:
     episodes: int
     evaluation: Plan = field(default_factory=Plan)
     task: str = "train"
-    config: dict = field(default_factory=dict, compare=False)
     max_env_steps: int | None = None  # a step budget (env steps summed over the envs) instead of `episodes`
+    save_policy: bool = True  # the final policy (and snapshots: evaluation.save_every) beside the record
+    logger: str = "none"  # none | tensorboard
 
 
 def of(env, scheme: potentials.Scheme | str, algo, seed: int, episodes: int, evaluation: Plan | None = None) -> Run:

@@ -35,7 +35,7 @@ def train(env, scheme: potentials.Scheme | str, algo: Sb3Config, seed: int, epis
     return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress)
 
 
-def _vec_env(run, recorders: list):
+def _vec_env(run: run_.Run, recorders: list):
     """The VecEnv SB3 trains on: the recorded envs (each shaped by its own wrapper, so autoreset
     restarts each one's shaping at its own episode boundaries) in a ``DummyVecEnv`` under SB3's
     ``Monitor``, as SB3 wraps a single env itself and the Zoo's ``make_vec_env`` does; under
@@ -66,7 +66,7 @@ def merged_curve(recorders: list) -> tuple[dict[str, list], list[tuple[int, int]
     return curve, [(i, k) for _, i, k in ends], [t for t, _, _ in ends]
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train_run(run: run_.Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train SB3 A2C/PPO/DQN (``algo.name``) on ``algo.n_envs`` envs until ``run.episodes`` episodes
     have ended, or for ``run.max_env_steps`` env steps summed over the envs; one curve row per
     finished episode, in the order they ended.
@@ -180,7 +180,7 @@ def observation_scaler(files_: dict[str, bytes]) -> Callable[[np.ndarray], np.nd
     return lambda obs: np.clip((obs - mean) / scale, -clip, clip).astype(np.float32)
 
 
-def model_class(run) -> type:
+def model_class(run: run_.Run) -> type:
     """The SB3 class a run trains: ``algo.name``'s, or its advised class under a scheme the learner
     applies (``scheme=ahead``: biased action selection, ``registry.SB3_ADVISED``)."""
     import stable_baselines3
@@ -190,7 +190,7 @@ def model_class(run) -> type:
     return getattr(stable_baselines3, SB3_CLASSES[run.algo.name])
 
 
-def load_model(run, result):
+def load_model(run: run_.Run, result):
     """The SB3 model of a run's saved ``model.zip`` (``result.saved``), on the CPU (its learner's class)."""
     model = model_class(run).load(io.BytesIO(result.saved["model.zip"]), device="cpu")
     if schemes.by_learner(run.scheme.name):  # biased action selection needs the run's potential back (it is not pickled)
@@ -198,14 +198,14 @@ def load_model(run, result):
     return model
 
 
-def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+def greedy(run: run_.Run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a saved model (``model.predict(obs, deterministic=True)``) and
     the identity for the env's actions."""
     model, scale = load_model(run, result), observation_scaler(result.saved)
     return (lambda obs: model.predict(scale(obs), deterministic=True)[0]), (lambda a: a)
 
 
-def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+def sampler(run: run_.Run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The stochastic policy of a saved model (``deterministic=False``; SB3 samples with torch's
     generator, seeded here from ``rng``)."""
     import torch

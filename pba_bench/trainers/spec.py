@@ -12,12 +12,14 @@ from collections.abc import Callable
 from dataclasses import dataclass
 from typing import Any
 
+from pba_bench.config import Plain
+
 # What a rerun of a training run promises (docs/reproducing.md#what-a-rerun-promises).
 EVERY_CPU = "every x86-64 CPU with AVX2 and FMA"  # compiled/fused code in a fixed order, no BLAS, no fastmath
 ITS_CPU = "the CPU that made it"  # torch float32 (SB3): kernels chosen per CPU
 
 
-def no_checks(cfg) -> None:
+def no_checks(cfg: Plain) -> None:
     """A learner without rules of its own beyond its schema's types."""
 
 

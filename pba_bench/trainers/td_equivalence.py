@@ -23,7 +23,7 @@ from pba_bench.trainers.traces import compare
 PAIRS = {"pbrs": "potential", "ahead": "action_potential"}  # shaped scheme -> the q_init that matches it
 
 
-def pair(run, scheme_name: str) -> tuple:
+def pair(run: run_.Run, scheme_name: str) -> tuple:
     """(shaped run, plain run) of equivalence ``scheme_name`` ("pbrs" or "ahead") for a ``Run`` of
     q_learning, sarsa or expected_sarsa: the shaped one from Q0 = 0 with the scheme's potential, the plain one
     (scheme none) from Q0 + that potential."""
@@ -36,7 +36,7 @@ def pair(run, scheme_name: str) -> tuple:
     return shaped, plain
 
 
-def equivalence(run) -> dict:
+def equivalence(run: run_.Run) -> dict:
     """(a) and (b) on a ``Run``'s env, learner, exploration and seed: per pair, ``traces.compare``'s fields
     and the largest |Q' - Q - Phi| at the end."""
     out = {}
@@ -57,6 +57,6 @@ def of(env, algo, seed: int, episodes: int) -> dict:
     return equivalence(run_.of(env, "none", algo, seed, episodes))
 
 
-def summary(run) -> dict:
+def summary(run: run_.Run) -> dict:
     """``experiment=wiewiora_equivalence`` on a built ``Run``: its learner and exploration, then ``equivalence``."""
     return {"algo": run.algo.name, "exploration": run.algo.exploration, **equivalence(run)}

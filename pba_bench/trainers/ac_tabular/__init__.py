@@ -11,7 +11,7 @@ import importlib
 from dataclasses import dataclass
 
 from pba_bench import schemes
-from pba_bench.config import require
+from pba_bench.config import Plain, require
 from pba_bench.trainers.spec import FINITE, AlgoSpec
 
 ACTOR_UPDATES = ("softmax", "taken_action")  # algo.actor_update
@@ -28,7 +28,7 @@ class AcTabularConfig:
     actor_update: str = "softmax"  # softmax (the policy gradient of every action) | taken_action
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for an ``algo.actor_update`` it does not implement."""
     require(cfg.algo.actor_update in ACTOR_UPDATES, "algo.actor_update", cfg.algo.actor_update,
             f"one of {list(ACTOR_UPDATES)}")

@@ -110,7 +110,7 @@ def segment(theta, V, rng, first, count, curve_env_return, curve_shaped_return, 
         curve_reached[ep] = terminated
 
 
-def _first_action(run) -> int:
+def _first_action(run: run_.Run) -> int:
     """The action whose phi(s_0, a) is phi(s_-1, a_-1) at a first step, or -1 for phi = 0 there."""
     return run.env_spec.first_advice_action if run.scheme.lookback_start == "start_up" else -1
 
@@ -122,7 +122,7 @@ def train(env, scheme: potentials.Scheme | str, algo: AcTabularConfig, seed: int
     return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress)
 
 
-def rule_of(run, max_steps: int) -> Rule:
+def rule_of(run: run_.Run, max_steps: int) -> Rule:
     """The compiled segment's ``Rule`` of a ``Run``."""
     algo, scheme = run.algo, run.scheme
     return Rule(shaping.scheme_id(scheme.name), float(algo.gamma), float(algo.lr_actor), float(algo.lr_critic),
@@ -155,7 +155,7 @@ class _Tables:
 class Compiled(_Tables):
     """AC-PBA's compiled segment over the env's outcome model, fed ``default_rng(seed)``."""
 
-    def __init__(self, run, model: tabular.OutcomeModel):
+    def __init__(self, run: run_.Run, model: tabular.OutcomeModel):
         super().__init__(model.n_obs, model.n_actions)
         self.M = model.arrays
         self.phi_s, self.phi_sa = registry.potential_tables(run.env, run.scheme.potential, model)
@@ -167,7 +167,7 @@ class Compiled(_Tables):
                 curve["length"], curve["reached_goal"], self.M, self.phi_s, self.phi_sa, self.rule, sums)
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train_run(run: run_.Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` (``run.episodes`` episodes): the compiled loop over the env's tabular model,
     else the plain loop (``reference_run``); one curve row per episode."""
     model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
@@ -176,18 +176,18 @@ def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResul
     return driver.train(run, Compiled(run, model), on_progress)
 
 
-def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+def greedy(run: run_.Run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run: the argmax of theta per observation (and the
     identity for the env's actions)."""
     return evaluation_.greedy_table_policy(result.params["theta"]), lambda a: a
 
 
-def values(run, result: RunResult) -> np.ndarray:
+def values(run: run_.Run, result: RunResult) -> np.ndarray:
     """The critic's V per observation."""
     return result.params["V"]
 
 
-def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+def sampler(run: run_.Run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The softmax actor of a finished run, sampled with ``rng``."""
     return evaluation_.sampled_table_policy(evaluation_.softmax_rows(result.params["theta"]), rng), lambda a: a
 
@@ -200,7 +200,7 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: AcTabularConfig,
     return reference_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_step, on_progress)
 
 
-def reference_run(run, on_step: Callable[..., None] | None = None,
+def reference_run(run: run_.Run, on_step: Callable[..., None] | None = None,
                   on_progress: Callable[[int], None] | None = None) -> RunResult:
     """``Plain``, the same algorithm as a plain Python loop, under the driver."""
     return driver.train(run, Plain(run, on_step), on_progress)
@@ -217,7 +217,7 @@ class Plain(_Tables):
     and shaped_reward (r + F), to compare with wrappers.
     """
 
-    def __init__(self, run, on_step: Callable[..., None] | None = None):
+    def __init__(self, run: run_.Run, on_step: Callable[..., None] | None = None):
         self.run, self.on_step = run, on_step
         self.gym_env = run.env_spec.make(run.env)
         super().__init__(self.gym_env.observation_space.n, self.gym_env.action_space.n)

@@ -11,7 +11,7 @@ from __future__ import annotations
 import importlib
 from dataclasses import dataclass
 
-from pba_bench.config import finite, require
+from pba_bench.config import Plain, finite, require
 from pba_bench.trainers.spec import FINITE, AlgoSpec, load
 
 Q_INITS = ("zero", "potential")  # algo.q_init: Q0 = 0, or Q0 + phi(s) (Prop. 2)
@@ -28,7 +28,7 @@ class SoftQConfig:
     q_init: str = "zero"  # zero | potential (Q0 + phi(s), Prop. 2)
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for soft-Q's own keys, and for a Q0 + phi without one phi per observation."""
     require(cfg.algo.gamma < 1.0, "algo.gamma", cfg.algo.gamma,
             "< 1 for soft_q (with gamma = 1 the entropy bonus can make soft values grow without bound: on "

@@ -21,6 +21,7 @@ import numba
 import numpy as np
 
 from pba_bench import potentials, schemes, shaping
+from pba_bench.config import Plain
 from pba_bench.envs import registry, tabular
 from pba_bench.errors import ConfigError
 from pba_bench.trainers import diagnostics, driver, evaluation as evaluation_
@@ -101,7 +102,7 @@ def _observation_table(env, env_spec, scheme: potentials.Scheme) -> tuple[np.nda
     return registry.observation_table(env, _state_potential(scheme, env), env_spec.tabular_model(env))
 
 
-def check_q_init(cfg) -> None:
+def check_q_init(cfg: Plain) -> None:
     """``ConfigError`` unless ``algo.q_init=potential`` has a state potential with one value per
     observation (on the aliased gridworld two states share one); part of soft-Q's validation."""
     if cfg.algo.q_init != "potential":
@@ -136,25 +137,25 @@ def train(env, scheme: potentials.Scheme | str, algo: SoftQConfig, seed: int, ep
     return _train(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, terminal_potential, record)
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def train_run(run: run_.Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """Train a ``Run`` (see ``train``)."""
     return _train(run, on_progress)
 
 
-def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+def greedy(run: run_.Run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run: the argmax of Q per observation (and the identity
     for the env's actions)."""
     return evaluation_.greedy_table_policy(result.params["Q"]), lambda a: a
 
 
-def values(run, result: RunResult) -> np.ndarray:
+def values(run: run_.Run, result: RunResult) -> np.ndarray:
     """The soft value alpha log sum_a exp(Q(o, a) / alpha) per observation."""
     from scipy.special import logsumexp
 
     return run.algo.alpha * logsumexp(result.params["Q"] / run.algo.alpha, axis=1)
 
 
-def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+def sampler(run: run_.Run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The Boltzmann policy softmax(Q / alpha) of a finished run, sampled with ``rng``."""
     probs = evaluation_.softmax_rows(result.params["Q"], run.algo.alpha)
     return evaluation_.sampled_table_policy(probs, rng), lambda a: a
@@ -183,7 +184,8 @@ class Compiled(_Table):
     """Soft-Q's compiled segment over the env's outcome model, fed ``default_rng(seed)``; ``record``
     keeps every update (obs, action, lr * delta)."""
 
-    def __init__(self, run, model: tabular.OutcomeModel, terminal_potential: float = 0.0, record: bool = False):
+    def __init__(self, run: run_.Run, model: tabular.OutcomeModel, terminal_potential: float = 0.0,
+                 record: bool = False):
         env, scheme, algo = run.env, run.scheme, run.algo
         self.M = model.arrays
         self.phi_s, _ = registry.potential_tables(env, scheme.potential if _shapes(scheme) else None, model)
@@ -210,7 +212,7 @@ class Compiled(_Table):
         return dict(trace_obs=self.trace_o[:self.k], trace_action=self.trace_a[:self.k], trace_dq=self.trace_dq[:self.k])
 
 
-def _train(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
+def _train(run: run_.Run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0,
            record: bool = False) -> RunResult:
     model = run.env_spec.tabular_model(run.env) if run.env_spec.tabular_model else None
     if model is None:
@@ -227,7 +229,8 @@ def train_reference(env, scheme: potentials.Scheme | str, algo: SoftQConfig, see
     return _reference(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, terminal_potential)
 
 
-def _reference(run, on_progress: Callable[[int], None] | None = None, terminal_potential: float = 0.0) -> RunResult:
+def _reference(run: run_.Run, on_progress: Callable[[int], None] | None = None,
+               terminal_potential: float = 0.0) -> RunResult:
     """``Plain`` under the driver."""
     return driver.train(run, Plain(run, terminal_potential), on_progress)
 
@@ -237,7 +240,7 @@ class Plain(_Table):
     loop and the trainer of finite envs without a tabular model. One Generator per run
     (``reset(seed=seed)``'s ``np_random``), drawn by env and agent in step order."""
 
-    def __init__(self, run, terminal_potential: float = 0.0):
+    def __init__(self, run: run_.Run, terminal_potential: float = 0.0):
         env, scheme, algo = run.env, run.scheme, run.algo
         self.run, self.terminal_potential = run, terminal_potential
         self.pot = scheme.potential if _shapes(scheme) else None
@@ -318,7 +321,7 @@ def equivalence(env, algo: SoftQConfig, seed: int, episodes: int,
     }
 
 
-def equivalence_of(run) -> dict:
+def equivalence_of(run: run_.Run) -> dict:
     """``experiment=soft_q_equivalence`` on a built ``Run``: ``equivalence`` of its env, learner, seed,
     episodes, terminal potential and scheme."""
     return equivalence(run.env, run.algo, run.seed, run.episodes, run.scheme.terminal_potential, run.scheme)

@@ -14,7 +14,7 @@ import importlib
 from dataclasses import dataclass
 
 from pba_bench import schemes
-from pba_bench.config import finite, require
+from pba_bench.config import Plain, finite, require
 from pba_bench.trainers.spec import FINITE, AlgoSpec, load
 
 BOOTSTRAPS = ("max", "sample", "expected")  # AlgoSpec.variant: the TD target's bootstrap at s'
@@ -36,7 +36,7 @@ class TdControlConfig:
     q_init: str = "zero"  # zero | potential (Q0 = Phi(s)) | action_potential (Q0 = phi(s, a))
 
 
-def validate(cfg) -> None:
+def validate(cfg: Plain) -> None:
     """``ConfigError`` for the family's own keys, and for a Q0 potential without one value per observation."""
     a = cfg.algo
     require(a.lr <= 1.0, "algo.lr", a.lr, "a learning rate in (0, 1]")

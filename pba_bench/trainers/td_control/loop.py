@@ -47,6 +47,7 @@ import numba
 import numpy as np
 
 from pba_bench import potentials, schemes, shaping
+from pba_bench.config import Plain
 from pba_bench.envs import registry
 from pba_bench.envs import tabular
 from pba_bench.errors import ConfigError
@@ -330,7 +331,7 @@ def _greedy_at(T, s, o, R, ep, vals):
     return first_argmax(vals)
 
 
-def rule_of(run) -> Rule:
+def rule_of(run: run_.Run) -> Rule:
     """The compiled loop's rule of a ``Run``: the bootstrap from its spec's ``variant``, the td form
     of F from its scheme's spec."""
     algo, scheme = run.algo, run.scheme
@@ -352,7 +353,7 @@ def observation_tables(env, scheme: potentials.Scheme, q_init: str, model) -> tu
     return np.broadcast_to(per_obs, (model.n_obs, model.n_actions)).copy(), consistent
 
 
-def check_q_init(cfg) -> None:
+def check_q_init(cfg: Plain) -> None:
     """``ConfigError`` unless ``algo.q_init`` (both non-zero ones for ``experiment=wiewiora_equivalence``)
     has its potential and, on an env with a tabular model, one value per observation (on the
     aliased gridworld two states share one); part of validation."""
@@ -414,7 +415,7 @@ class Compiled(_Learner):
     """The compiled segment over the env's outcome model, fed ``default_rng(seed)``; ``record`` keeps
     every update (see ``train_run``)."""
 
-    def __init__(self, run, model: tabular.OutcomeModel, record: bool = False):
+    def __init__(self, run: run_.Run, model: tabular.OutcomeModel, record: bool = False):
         self.rule = rule_of(run)
         scheme = run.scheme
         phi_s, phi_sa = registry.potential_tables(run.env, scheme.potential, model)
@@ -460,7 +461,7 @@ def train(env, scheme: potentials.Scheme | str, algo: TdControlConfig, seed: int
     return train_run(run_.of(env, scheme, algo, seed, episodes, evaluation), on_progress, record)
 
 
-def train_run(run, on_progress: Callable[[int], None] | None = None, record: bool = False) -> RunResult:
+def train_run(run: run_.Run, on_progress: Callable[[int], None] | None = None, record: bool = False) -> RunResult:
     """Train a ``Run``: the compiled loop over the env's tabular model, else ``reference_run``. One curve
     row per episode, with the column ``start_greedy``: the first argmax of the acting values, after
     the episode, at the state the run's first episode started in; ``params``: Q, Phi (DPBA / PIES) and ``acting`` (what the greedy policy plays).
@@ -474,7 +475,7 @@ def train_run(run, on_progress: Callable[[int], None] | None = None, record: boo
     return driver.train(run, Compiled(run, model, record), on_progress)
 
 
-def reference_run(run, on_progress: Callable[[int], None] | None = None) -> RunResult:
+def reference_run(run: run_.Run, on_progress: Callable[[int], None] | None = None) -> RunResult:
     """``Plain`` under the driver."""
     return driver.train(run, Plain(run), on_progress)
 
@@ -486,7 +487,7 @@ class Plain(_Learner):
     with the step's observation and info, the advice reward with (obs, action, next_obs); Q0's
     potential per observation with info = {}."""
 
-    def __init__(self, run):
+    def __init__(self, run: run_.Run):
         self.run, self.rule = run, rule_of(run)
         scheme = run.scheme
         self.gym_env = run.env_spec.make(run.env)
@@ -610,18 +611,18 @@ class Plain(_Learner):
         return {}
 
 
-def greedy(run, result: RunResult) -> tuple[Callable, Callable]:
+def greedy(run: run_.Run, result: RunResult) -> tuple[Callable, Callable]:
     """The deterministic policy of a finished run: the first argmax of its acting values per
     observation (and the identity for the env's actions)."""
     return evaluation_.greedy_table_policy(result.params["acting"]), lambda a: a
 
 
-def values(run, result: RunResult) -> np.ndarray:
+def values(run: run_.Run, result: RunResult) -> np.ndarray:
     """max_a of the acting values per observation (what the greedy policy maximises)."""
     return result.params["acting"].max(axis=1)
 
 
-def sampler(run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
+def sampler(run: run_.Run, result: RunResult, rng: np.random.Generator) -> tuple[Callable, Callable]:
     """The behaviour policy of a finished run's acting values, sampled with ``rng``: epsilon-greedy
     at ``algo.epsilon_final`` (ties shared as in training) or Boltzmann at ``algo.temperature``."""
     acting = result.params["acting"]
