@@ -4,8 +4,8 @@ A sweep takes ``<sweep folder>/.lease.json`` before it changes anything there an
 ends: the file names its owner (host, pid, the pid's start time, a random token) and a heartbeat
 the owner rewrites every ``HEARTBEAT_S`` seconds from a thread. A second sweep into the folder
 finds a live lease and stops with one line naming the owner. A lease is stale, and may be taken
-over, when its heartbeat is older than its ``stale_after_s`` or, on the owner's host, when the owner
-process is gone. The file is created with ``O_EXCL`` and taken over by rename then re-read, which
+over: on the owner's host when the owner process is gone (its pid and start time), elsewhere when
+its heartbeat is older than its ``stale_after_s``. The file is created with ``O_EXCL`` and taken over by rename then re-read, which
 holds on shared file systems (NFS, Lustre) where ``flock`` does not.
 
 Each job gets a ``Ticket`` (the lease's path and token). ``Ticket.check`` raises ``LeaseLostError``
@@ -60,7 +60,9 @@ class Ticket:
             return "the sweep that launched this job has ended or was interrupted (its lease is gone)"
         if data.get("token") != self.token:
             return f"another sweep (pid {data.get('pid')} on {data.get('host')}) has taken over the sweep folder"
-        if data.get("host") == socket.gethostname() and not reaper.alive(int(data["pid"]), data.get("started")):
+        if data.get("host") == socket.gethostname():  # the owner's own process says it all (a busy
+            if reaper.alive(int(data["pid"]), data.get("started")):  # owner may beat late: not stale)
+                return None
             return f"the sweep that launched this job (pid {data['pid']}) has died"
         if time.time() - float(data.get("heartbeat", 0)) > float(data.get("stale_after_s", STALE_AFTER_S)):
             return "the sweep that launched this job stopped beating its lease (dead or hung)"
