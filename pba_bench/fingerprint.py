@@ -19,8 +19,9 @@ import importlib.util
 import sysconfig
 from pathlib import Path
 
+from pba_bench import schemes
+
 POTENTIAL_KEYS = ("scheme.potential", "scheme.state_potential", "scheme.action_potential", "scheme.advice_reward")
-ADVICE_SCHEMES = ("dpba", "pies")
 _INSTALLED = {Path(p).resolve() for p in {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}}
 _OURS = Path(__file__).resolve().parent
 
@@ -35,18 +36,19 @@ def _get(cfg, dotted: str):
 
 
 def used_keys(cfg) -> tuple[str, ...]:
-    """The keys of ``POTENTIAL_KEYS`` a run of ``cfg`` reads (by its scheme and ``algo.q_init``)."""
-    scheme = _get(cfg, "scheme.name")
+    """The keys of ``POTENTIAL_KEYS`` a run of ``cfg`` reads (by what its scheme needs,
+    ``schemes.SchemeSpec.potential``, and ``algo.q_init``)."""
+    scheme = schemes.SCHEMES.get(_get(cfg, "scheme.name"))
+    needs = scheme.potential if scheme is not None else "none"
     used = []
-    if scheme not in ("none", *ADVICE_SCHEMES) and _get(cfg, "scheme.potential") is not None:
-        used.append("scheme.potential")
-        used.append("scheme.state_potential" if scheme == "pbrs" else "scheme.action_potential")
+    if needs in ("state", "action") and _get(cfg, "scheme.potential") is not None:
+        used += ["scheme.potential", f"scheme.{needs}_potential"]
     q_init = _get(cfg, "algo.q_init")
     if q_init == "potential":
         used.append("scheme.state_potential")
     elif q_init == "action_potential":
         used.append("scheme.action_potential")
-    if scheme in ADVICE_SCHEMES:
+    if needs == "advice":
         used.append("scheme.advice_reward")
     return tuple(k for k in POTENTIAL_KEYS if k in used)
 
