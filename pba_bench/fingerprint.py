@@ -19,7 +19,7 @@ import importlib.util
 import sysconfig
 from pathlib import Path
 
-from pba_bench import schemes
+from pba_bench import schemes, tasks
 
 POTENTIAL_KEYS = ("scheme.potential", "scheme.state_potential", "scheme.action_potential", "scheme.advice_reward")
 _INSTALLED = {Path(p).resolve() for p in {sysconfig.get_paths()["purelib"], sysconfig.get_paths()["platlib"]}}
@@ -37,7 +37,7 @@ def _get(cfg, dotted: str):
 
 def used_keys(cfg) -> tuple[str, ...]:
     """The keys of ``POTENTIAL_KEYS`` a run of ``cfg`` reads (by what its scheme needs,
-    ``schemes.SchemeSpec.potential``, and ``algo.q_init``)."""
+    ``schemes.SchemeSpec.potential``, ``algo.q_init`` and its task's ``TaskSpec.reads``)."""
     scheme = schemes.SCHEMES.get(_get(cfg, "scheme.name"))
     needs = scheme.potential if scheme is not None else "none"
     used = []
@@ -50,6 +50,8 @@ def used_keys(cfg) -> tuple[str, ...]:
         used.append("scheme.action_potential")
     if needs == "advice":
         used.append("scheme.advice_reward")
+    task = tasks.TASKS.get(_get(cfg, "task") or tasks.TRAIN)
+    used += [f"scheme.{kind}_potential" for kind in (task.reads if task is not None else ())]
     return tuple(k for k in POTENTIAL_KEYS if k in used)
 
 

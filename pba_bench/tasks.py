@@ -29,13 +29,16 @@ NEED_TEXT = {"tabular_model": "an env with a compiled tabular model (the gridwor
 class TaskSpec:
     """One task. ``run``: ``"module:function"``, ``function(run) -> dict`` (the summary's keys beyond
     ``task`` and ``timing``); ``one_line``: ``"module:function"``, ``function(summary) -> str``;
-    ``needs``: what of ``NEEDS`` the env must offer; ``summary``: one line for docs and help."""
+    ``needs``: what of ``NEEDS`` the env must offer; ``reads``: the scheme's potential kinds
+    (``state``, ``action``) the task reads whatever the scheme (``scheme.<kind>_potential``: part of
+    its record and identity, ``pba_bench.fingerprint``); ``summary``: one line for docs and help."""
 
     name: str
     summary: str
     run: str | None = None
     one_line: str | None = None
     needs: tuple[str, ...] = ()
+    reads: tuple[str, ...] = ()
 
     def execute(self, run) -> dict:
         """The task's summary keys for a built ``Run``."""
@@ -60,7 +63,7 @@ TASKS: dict[str, TaskSpec] = {t.name: t for t in (
     TaskSpec("wiewiora_equivalence",
              "Wiewiora 2003 (a) PBRS = Q0 + Phi(s), (b) look-ahead on Q + phi = Q0 + phi(s,a), for TD control",
              run="pba_bench.trainers.td_equivalence:summary", one_line="pba_bench.tasks:pairs_line",
-             needs=("tabular_model",)),
+             needs=("tabular_model",), reads=("state", "action")),  # PBRS from Phi(s), look-ahead from phi(s, a)
     TaskSpec("exact", "the env's exact analysis on its known model (no sampling)", run="pba_bench.tasks:exact_analysis",
              one_line="pba_bench.tasks:exact_line", needs=("exact_analysis",)),
 )}

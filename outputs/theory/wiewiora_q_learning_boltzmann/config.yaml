@@ -1,7 +1,7 @@
 record:
   numerics_version: 1
   package_version: 0.2.0
-  config_sha256: 26e7367f25be0e8a69767fd32ad37a1c301a3a15804521f192c72204a235468e
+  config_sha256: df411e6e0d2762d816d0d1734a742bedfefefaa1842e07baef59de61dc07a8a0
   cpu: AMD EPYC
   modules: {}
 env:
@@ -24,8 +24,8 @@ scheme:
   potential: null
   potential_kwargs: {}
   terminal_potential: 0.0
-  state_potential: null
-  action_potential: null
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
   lookback_start: zero
   advice_reward: null
   advice_lr: 0.1

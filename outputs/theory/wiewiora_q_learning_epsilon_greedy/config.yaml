@@ -1,7 +1,7 @@
 record:
   numerics_version: 1
   package_version: 0.2.0
-  config_sha256: a1e2e7b1cb438087af65184553c0be05b596dd7c9dbf9e4c6230b768c39c73f1
+  config_sha256: adb21cad745b4e1a289ab10bd158533c77b11f8fec24ffb7b7c88ebda6d3669b
   cpu: AMD EPYC
   modules: {}
 env:
@@ -24,8 +24,8 @@ scheme:
   potential: null
   potential_kwargs: {}
   terminal_potential: 0.0
-  state_potential: null
-  action_potential: null
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
   lookback_start: zero
   advice_reward: null
   advice_lr: 0.1

@@ -1,7 +1,7 @@
 record:
   numerics_version: 1
   package_version: 0.2.0
-  config_sha256: 0d7d77c4a42971ad375932b9f6125f2647065e4ccd9b5af8b7a07dbd218c9c0a
+  config_sha256: e717e876c7c9eaaa5d63fcc4493144ad7d2b8439570496b243297bcf730312dd
   cpu: AMD EPYC
   modules: {}
 env:
@@ -24,8 +24,8 @@ scheme:
   potential: null
   potential_kwargs: {}
   terminal_potential: 0.0
-  state_potential: null
-  action_potential: null
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
   lookback_start: zero
   advice_reward: null
   advice_lr: 0.1

@@ -1,7 +1,7 @@
 record:
   numerics_version: 1
   package_version: 0.2.0
-  config_sha256: b7dcefaff11d51a3221b8abc4cdc18e7e4ce4a02ff2458d94fd73b4679092276
+  config_sha256: fe73056a2aa7f7d2886c08af311043ff19798daa322358f999545ee102bc5dd5
   cpu: AMD EPYC
   modules: {}
 env:
@@ -24,8 +24,8 @@ scheme:
   potential: null
   potential_kwargs: {}
   terminal_potential: 0.0
-  state_potential: null
-  action_potential: null
+  state_potential: pba_bench.paper_potentials:puddle_jump_pbrs
+  action_potential: pba_bench.paper_potentials:puddle_jump_pba
   lookback_start: zero
   advice_reward: null
   advice_lr: 0.1
