@@ -142,7 +142,7 @@ def test_a_users_learner_runs_a_sweep_from_its_own_folder_resumes_reports_and_na
     (tmp_path / "my_learner.py").write_text(LEARNER.format(ret="out", extra_sig="") + "\n# changed\n")
     changed = subprocess.run(args, cwd=tmp_path, capture_output=True, text=True, timeout=300)
     assert changed.returncode == 2 and len(changed.stderr.strip().splitlines()) == 1, changed.stderr
-    assert "trained by another version of algo.train=my_learner:train" in changed.stderr
+    assert "another version of the code it calls (algo.train=my_learner:train" in changed.stderr
     broken = subprocess.run([*args[:-1], "name=broken", "episodes=0"], cwd=tmp_path, capture_output=True, text=True)
     assert broken.returncode == 2 and "episodes=0 is not allowed" in broken.stderr
     assert json.loads(next(sweep_dir.glob("*/summary.json")).read_text())["extra_columns"] == ["seen_shaped"]
