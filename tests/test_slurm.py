@@ -114,7 +114,7 @@ def test_a_job_that_slurm_kills_is_reported_as_such(tmp_path):
 def test_a_job_that_reaches_its_time_limit_is_reported_as_such(tmp_path):
     # With a 1-minute limit submitit's warning signal (90 s ahead) comes at once: the job stops soon.
     proc = sweep(tmp_path, "hydra/launcher=slurm", "hydra.launcher.timeout_min=1", "scheme=none", "seed=0",
-                 "episodes=100000000", "hydra.sweep.dir=t", check=False)
+                 "episodes=50000000", "hydra.sweep.dir=t", check=False)
     assert proc.returncode == 2 and "Traceback" not in proc.stderr, proc.stderr
     # Two races end the same way: submitit's signal handler fails the job from inside (a failed
     # job's line), or Slurm kills it first (state TIMEOUT: the sweep stops with one error line).
