@@ -107,14 +107,6 @@ def read_recorded_data(path: Path) -> tuple[dict, dict]:
     return data, record
 
 
-def _strings_in(data) -> list[str]:
-    if isinstance(data, dict):
-        return [s for v in data.values() for s in _strings_in(v)]
-    if isinstance(data, list):
-        return [s for v in data for s in _strings_in(v)]
-    return [data] if isinstance(data, str) else []
-
-
 def _check_shape(data: dict) -> None:
     """``DamagedRunError`` unless recorded data is a run config this code wrote: env, algo and
     scheme groups with a name each, and no interpolation (``${...}``, e.g. ``${oc.env:SECRET}``): a
@@ -122,7 +114,7 @@ def _check_shape(data: dict) -> None:
     for group in ("env", "algo", "scheme"):
         if not isinstance(data.get(group), dict) or not isinstance(data[group].get("name"), str):
             raise DamagedRunError(f"{files.CONFIG} unreadable (not a run config: no {group}.name)")
-    hidden = next((s for s in _strings_in(data) if "${" in s), None)
+    hidden = next((s for s in config.strings(data) if "${" in s), None)
     if hidden is not None:
         raise DamagedRunError(f"{files.CONFIG} holds an interpolation ({hidden!r}): a run's record is resolved data, "
                               "so this file was not written by pba-bench; refused (it is never resolved)")

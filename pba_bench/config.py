@@ -205,6 +205,15 @@ def data(node: Any) -> Any:
     return OmegaConf.to_container(node, resolve=True) if isinstance(node, (DictConfig, ListConfig)) else node
 
 
+def strings(data: Any) -> list[str]:
+    """Every string value inside nested dicts and lists."""
+    if isinstance(data, dict):
+        return [t for v in data.values() for t in strings(v)]
+    if isinstance(data, list):
+        return [t for v in data for t in strings(v)]
+    return [data] if isinstance(data, str) else []
+
+
 def require(ok: bool, key: str, value: Any, allowed: str) -> None:
     """``ConfigError`` "key=value is not allowed: allowed" unless ``ok``."""
     if not ok:

@@ -26,7 +26,8 @@ _INSTALLED = {Path(p).resolve() for p in {sysconfig.get_paths()["purelib"], sysc
 _OURS = Path(__file__).resolve().parent
 
 
-def _get(cfg, dotted: str):
+def value(cfg, dotted: str):
+    """The value at a dotted key of nested config data (None where a part is missing)."""
     node = cfg
     for part in dotted.split("."):
         node = node.get(part) if isinstance(node, dict) or hasattr(node, "get") else None
@@ -38,19 +39,19 @@ def _get(cfg, dotted: str):
 def used_keys(cfg) -> tuple[str, ...]:
     """The keys of ``POTENTIAL_KEYS`` a run of ``cfg`` reads (by what its scheme needs,
     ``schemes.SchemeSpec.potential``, ``algo.q_init`` and its task's ``TaskSpec.reads``)."""
-    scheme = schemes.SCHEMES.get(_get(cfg, "scheme.name"))
+    scheme = schemes.SCHEMES.get(value(cfg, "scheme.name"))
     needs = scheme.potential if scheme is not None else "none"
     used = []
-    if needs in ("state", "action") and _get(cfg, "scheme.potential") is not None:
+    if needs in ("state", "action") and value(cfg, "scheme.potential") is not None:
         used += ["scheme.potential", f"scheme.{needs}_potential"]
-    q_init = _get(cfg, "algo.q_init")
+    q_init = value(cfg, "algo.q_init")
     if q_init == "potential":
         used.append("scheme.state_potential")
     elif q_init == "action_potential":
         used.append("scheme.action_potential")
     if needs == "advice":
         used.append("scheme.advice_reward")
-    task = tasks.TASKS.get(_get(cfg, "task") or tasks.TRAIN)
+    task = tasks.TASKS.get(value(cfg, "task") or tasks.TRAIN)
     used += [f"scheme.{kind}_potential" for kind in (task.reads if task is not None else ())]
     return tuple(k for k in POTENTIAL_KEYS if k in used)
 
@@ -86,7 +87,7 @@ def module_file(module: str) -> Path | None:
 def code_keys(cfg) -> tuple[str, ...]:
     """Every key of ``cfg`` that names code its run calls."""
     keys = list(used_keys(cfg))
-    if _get(cfg, "algo.name") == "external":
+    if value(cfg, "algo.name") == "external":
         keys.append("algo.train")
     keys.append("env.id")
     return tuple(keys)
@@ -96,7 +97,7 @@ def modules(cfg) -> dict[str, str]:
     """``{key: SHA-256 of the user module's file}`` for each key of ``cfg`` that names one."""
     out = {}
     for key in code_keys(cfg):
-        module = _module_of(_get(cfg, key))
+        module = _module_of(value(cfg, key))
         path = module_file(module) if module else None
         if path is not None:
             out[key] = hashlib.sha256(path.read_bytes()).hexdigest()

@@ -152,7 +152,7 @@ def incomplete_reason(run_dir: Path, cfg: DictConfig) -> str | None:
             "sweep, or pass resume=false to retrain it in place")
     changed = fingerprint.changed(record, fingerprint.modules(cfg))
     if changed:
-        shown = ", ".join(f"{k}={fingerprint._get(cfg, k)}" for k in changed)
+        shown = ", ".join(f"{k}={fingerprint.value(cfg, k)}" for k in changed)
         raise SweepMismatchError(
             f"{run_dir} holds a complete run made with another version of the code it calls ({shown}: its "
             "module's file changed since); choose a new name=... for this sweep, or pass resume=false to retrain "

@@ -54,15 +54,6 @@ def expand(overrides: list[Override]) -> list[list[str]]:
     return [list(job) for job in itertools.product(*choices.values())]
 
 
-def _strings(data: Any) -> list[str]:
-    """Every string value inside nested dicts and lists."""
-    if isinstance(data, dict):
-        return [t for v in data.values() for t in _strings(v)]
-    if isinstance(data, list):
-        return [t for v in data for t in _strings(v)]
-    return [data] if isinstance(data, str) else []
-
-
 class Composer:
     """The resolved task config and run directory of each job of a sweep, as Hydra composes them.
 
@@ -141,7 +132,7 @@ class Composer:
         and its interpolations (a relative one or a resolver call counts as reading every key)."""
         self.templates[signature] = cfg
         self.resolved[signature] = OmegaConf.to_container(cfg, resolve=True)
-        texts = [t for t in _strings(OmegaConf.to_container(cfg, resolve=False)) if "${" in t]
+        texts = [t for t in config.strings(OmegaConf.to_container(cfg, resolve=False)) if "${" in t]
         self.interpolations[signature] = None if any("${." in t or ":" in t for t in texts) else texts
 
 

@@ -20,17 +20,15 @@ The contract. pba-bench calls ``train(env, *, seed, episodes, gamma, **hyperpara
   episode, every key present and finite, and lengths that match the steps the env took; a
   violation is a ``LearnerError`` (one line, exit 2).
 
-The run record holds the SHA-256 of the learner's module file (``fingerprint``), so a changed
+The run record holds the SHA-256 of the learner's module file (``pba_bench.fingerprint``), so a changed
 learner is a one-line mismatch when a sweep resumes, never a silent reuse of old runs.
 """
 
 from __future__ import annotations
 
-import hashlib
 import inspect
 import math
 from collections.abc import Callable, Mapping
-from pathlib import Path
 
 import numpy as np
 
@@ -56,13 +54,6 @@ def resolve(path: str) -> Callable:
 def takes_potential(fn: Callable) -> bool:
     """Whether the learner declares a ``potential`` keyword (and so does look-ahead's shaping itself)."""
     return "potential" in inspect.signature(fn).parameters
-
-
-def fingerprint(cfg: Plain) -> str:
-    """SHA-256 of the file of the module that defines ``algo.train``."""
-    fn = resolve(cfg.algo.train)
-    source = inspect.getsourcefile(inspect.unwrap(fn))
-    return hashlib.sha256(Path(source).read_bytes()).hexdigest()
 
 
 def validate(cfg: Plain) -> None:

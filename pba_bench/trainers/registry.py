@@ -116,8 +116,7 @@ ALGOS: dict[str, AlgoSpec] = {spec.name: spec for spec in (
     # A user's own training function (docs/trainers.md#your-own-learner); its numbers are its own,
     # so a rerun promises what one on the CPU that made it can (a user's torch, say, may differ by CPU).
     AlgoSpec("external", config.ExternalConfig, "pba_bench.trainers.external:train_run", EVERY_SPACE, EVERY_SPACE,
-             schemes.FIXED, reproducible_on=ITS_CPU, validate=_external("validate"),
-             fingerprint=_external("fingerprint")),
+             schemes.FIXED, reproducible_on=ITS_CPU, validate=_external("validate")),
 )}
 
 

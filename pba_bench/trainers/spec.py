@@ -52,8 +52,6 @@ class AlgoSpec:
       stochastic policy the learner trained with, drawing from ``rng`` (``pba-bench-eval --sample``);
     - ``values``: ``"module:function"``, ``function(run, result) -> array``: a tabular learner's
       value of each observation (its policy map's colours); None: not tabular;
-    - ``fingerprint(cfg) -> str | None``: what identifies the learner's code beyond its numerics
-      version (a user's module's SHA-256), recorded in the run record and compared on resume;
     - ``prefix_reruns``: a run's first K episodes do not depend on its episode budget, so
       ``pba-bench-rerun --episodes K`` can check them (False: a schedule spans the budget, as DQN's
       epsilon does);
@@ -81,7 +79,6 @@ class AlgoSpec:
     greedy: str | None = None
     sampler: str | None = None
     values: str | None = None
-    fingerprint: Callable[[Any], str | None] | None = None
     prefix_reruns: bool = True
     step_budget: bool = False
     variant: str = ""
